@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(futureloc VERSION 0.1.0 LANGUAGES C CXX)
+
+# futureloc: simulated egocentric data and evaluation for future localization
+# (Park, Niu and Shi, "Future Localization from an Egocentric Depth Image").
+#
+# Module order (a module may use only the ones before it; see
+# docs/architecture.md):
+#
+#   core        shared vocabulary: errors, RNG, cameras, transforms, images, I/O
+#   predictor   the paper's method; runs on any depth image (core only)
+#   scenes      procedural scenes, assimp import/export          (core)
+#   render      OSMesa/EGL stereo camera                          (core, scenes)
+#   sim         Bullet world, OMPL walkers, crowds                (core, scenes)
+#   eval        corpora, baselines, metrics, reports              (all of the above)
+#   app         the `futureloc` program                           (all of the above)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(FUTURELOC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FUTURELOC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FUTURELOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FUTURELOC_WITH_EGL "Build the EGL (surfaceless) render backend" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Dependencies)
+include(Helpers)
+
+# Link only the shared libraries that are used (OMPL's config names Boost
+# libraries and ODE that futureloc never calls): faster process start.
+add_link_options(-Wl,--as-needed)
+
+if(FUTURELOC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The module order above, as targets.
+add_subdirectory(core)
+add_subdirectory(predictor)
+add_subdirectory(scenes)
+add_subdirectory(render)
+add_subdirectory(sim)
+add_subdirectory(eval)
+add_subdirectory(app)
+
+if(FUTURELOC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FUTURELOC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,70 @@
+#include "app/cli.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/file_io.h"
+
+namespace futureloc::app {
+
+const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+      const bool digits = !text.empty() && text.size() <= 20 &&
+                          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (!digits || (text.size() == 20 && text > "18446744073709551615"))
+        return "a seed must be an integer from 0 to 18446744073709551615, not '" + text + "'";
+      return "";
+    },
+    "SEED");
+
+scenes::LoadOptions LoadFlags::ToOptions() const {
+  scenes::LoadOptions options;
+  options.unit_scale = unit_scale;
+  std::string axis = up;
+  std::transform(axis.begin(), axis.end(), axis.begin(), ::tolower);
+  if (axis == "y")
+    options.up = scenes::UpAxis::kY;
+  else if (axis == "z")
+    options.up = scenes::UpAxis::kZ;
+  else
+    throw UsageError(fmt::format("--up must be y or z, not '{}'", up));
+  options.ground_pattern = ground_pattern;
+  if (indoor && outdoor) throw UsageError("--indoor and --outdoor exclude each other");
+  if (indoor) options.environment = scenes::Environment::kIndoor;
+  if (outdoor) options.environment = scenes::Environment::kOutdoor;
+  return options;
+}
+
+void AddLoadFlags(CLI::App* command, LoadFlags& flags) {
+  command->add_option("--unit-scale", flags.unit_scale, "multiply coordinates by this (0.001 for millimetres)")
+      ->capture_default_str();
+  command->add_option("--up", flags.up, "the file's up axis: y or z")->capture_default_str();
+  command->add_option("--ground-pattern", flags.ground_pattern,
+                      "regex (case-insensitive) on node, mesh or material names that marks walkable ground; "
+                      "default: detect large near-horizontal surfaces at the lowest level");
+  command->add_flag("--indoor", flags.indoor, "treat an external mesh as an indoor scene");
+  command->add_flag("--outdoor", flags.outdoor, "treat an external mesh as an outdoor scene");
+}
+
+void RequireExtension(const std::filesystem::path& path, const std::string& extensions, const std::string& what) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  size_t start = 0;
+  while (start <= extensions.size()) {
+    const size_t end = std::min(extensions.find(',', start), extensions.size());
+    if (!ext.empty() && extensions.substr(start, end - start) == ext) return;
+    start = end + 1;
+  }
+  throw UsageError(fmt::format("{} '{}' must end in {}", what, path.string(), extensions));
+}
+
+void PrepareOutputFile(const std::filesystem::path& path) {
+  if (path.has_parent_path()) EnsureDirectory(path.parent_path());
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw UsageError(fmt::format("output '{}' is a directory; give a file name", path.string()));
+}
+
+}  // namespace futureloc::app

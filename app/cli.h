@@ -1,0 +1,42 @@
+// Shared pieces of the command-line program: how subcommands hand their work
+// to main, and option groups that several commands take.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "scenes/scene_io.h"
+
+namespace futureloc::app {
+
+// A subcommand's callback stores the work here; main runs it after parsing,
+// so parse errors (exit 2) and run errors (exit 1) stay apart.
+using Action = std::function<void()>;
+
+void RegisterSceneCommands(CLI::App& app, Action& action);
+void RegisterDemoCommand(CLI::App& app, Action& action);
+void RegisterVersionCommand(CLI::App& app, Action& action);
+
+// --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
+struct LoadFlags {
+  double unit_scale = 1.0;
+  std::string up = "y";
+  std::string ground_pattern;
+  bool indoor = false;
+  bool outdoor = false;
+  scenes::LoadOptions ToOptions() const;  // throws UsageError
+};
+void AddLoadFlags(CLI::App* command, LoadFlags& flags);
+
+// Accepts a decimal integer in [0, 2^64): seeds, where 0 is a seed like any other.
+extern const CLI::Validator kSeed;
+
+// Throws UsageError unless `path` ends in one of `extensions` (".glb,.obj").
+void RequireExtension(const std::filesystem::path& path, const std::string& extensions, const std::string& what);
+// Creates the parent directory of an output file if needed.
+void PrepareOutputFile(const std::filesystem::path& path);
+
+}  // namespace futureloc::app

@@ -1,0 +1,61 @@
+// futureloc demo: the main job on a built-in default.
+//
+// For now: one scene of every family, written as .glb with its overhead map.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "app/cli.h"
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "core/log.h"
+#include "scenes/families.h"
+#include "scenes/ground_grid.h"
+#include "scenes/overhead_map.h"
+#include "scenes/scene_io.h"
+
+namespace futureloc::app {
+namespace {
+
+struct DemoFlags {
+  std::string output = "futureloc-demo";
+  uint64_t seed = 1;
+};
+
+void RunDemo(const DemoFlags& flags) {
+  namespace fs = std::filesystem;
+  using namespace futureloc::scenes;
+  const fs::path out(flags.output);
+  EnsureDirectory(out / "scenes");
+  std::printf("%-10s %-8s %10s %12s  %s\n", "family", "env", "triangles", "walkable_m2", "files");
+  for (const FamilyInfo& family : Families()) {
+    const auto start = std::chrono::steady_clock::now();
+    const Scene scene = MakeScene(family.name, flags.seed);
+    const fs::path glb = out / "scenes" / (family.name + ".glb");
+    const fs::path png = out / "scenes" / (family.name + "_map.png");
+    SaveScene(scene, glb);
+    const GroundGrid grid = RasterizeGround(scene);
+    WritePng(png, RenderOverheadMap(scene, grid));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    LogInfo("{}: {} triangles in {:.2f} s", family.name, scene.TriangleCount(), seconds);
+    std::printf("%-10s %-8s %10zu %12.0f  %s %s\n", family.name.c_str(),
+                std::string(EnvironmentName(family.environment)).c_str(), scene.TriangleCount(), grid.FreeArea(),
+                glb.string().c_str(), png.string().c_str());
+  }
+  std::printf("demo output is in %s\n", out.string().c_str());
+}
+
+}  // namespace
+
+void RegisterDemoCommand(CLI::App& app, Action& action) {
+  auto flags = std::make_shared<DemoFlags>();
+  CLI::App* demo = app.add_subcommand(
+      "demo", "run the main job on the built-in default: a scene of every family with its overhead map");
+  demo->add_option("-o,--output", flags->output, "output directory")->capture_default_str();
+  demo->add_option("--seed", flags->seed, "scene seed")->check(kSeed)->capture_default_str();
+  demo->callback([flags, &action] { action = [flags] { RunDemo(*flags); }; });
+}
+
+}  // namespace futureloc::app

@@ -1,0 +1,211 @@
+// futureloc scene make | info | map | families
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/cli.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/log.h"
+#include "scenes/families.h"
+#include "scenes/ground_grid.h"
+#include "scenes/overhead_map.h"
+#include "scenes/scene_io.h"
+
+namespace futureloc::app {
+namespace {
+
+using namespace futureloc::scenes;
+
+struct MakeFlags {
+  std::string family;
+  uint64_t seed = 0;
+  std::vector<std::string> sets;
+  std::string output;
+  std::string map;
+};
+
+struct InfoFlags {
+  std::string file;
+  bool json = false;
+  double cell = 0.1;
+  LoadFlags load;
+};
+
+struct MapFlags {
+  std::string file;
+  std::string output;
+  double cell = 0.1;
+  bool no_pois = false;
+  LoadFlags load;
+};
+
+FamilyOptions ParseSets(const std::vector<std::string>& sets) {
+  FamilyOptions options;
+  for (const std::string& text : sets) {
+    try {
+      const auto [name, value] = ParseOptionAssignment(text);
+      options[name] = value;
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--set ") + e.what());
+    }
+  }
+  return options;
+}
+
+GroundGrid GridFor(const Scene& scene, double cell) {
+  GroundGridOptions options;
+  options.cell_m = cell;
+  try {
+    options.Check();
+  } catch (const InputError& e) {
+    throw UsageError(std::string("--cell: ") + e.what());
+  }
+  return RasterizeGround(scene, options);
+}
+
+void RunMake(const MakeFlags& flags) {
+  RequireExtension(flags.output, ".glb,.obj", "output");
+  if (!FindFamily(flags.family)) {
+    std::string known;
+    for (const FamilyInfo& f : Families()) known += (known.empty() ? "" : ", ") + f.name;
+    throw UsageError(fmt::format("unknown family '{}' (known: {})", flags.family, known));
+  }
+  FamilyOptions options = ParseSets(flags.sets);
+  Scene scene;
+  try {
+    scene = MakeScene(flags.family, flags.seed, options);
+  } catch (const InputError& e) {
+    throw UsageError(e.what());  // a bad --set value is a usage error
+  }
+  PrepareOutputFile(flags.output);
+  SaveScene(scene, flags.output);
+  LogInfo("wrote {}: {} family, seed {}, {} triangles, {} meshes, {} points of interest", flags.output, flags.family,
+          flags.seed, scene.TriangleCount(), scene.meshes.size(), scene.pois.size());
+  if (!flags.map.empty()) {
+    RequireExtension(flags.map, ".png", "map");
+    PrepareOutputFile(flags.map);
+    WritePng(flags.map, RenderOverheadMap(scene, GridFor(scene, 0.1)));
+    LogInfo("wrote {}", flags.map);
+  }
+}
+
+void RunInfo(const InfoFlags& flags) {
+  const Scene scene = LoadScene(flags.file, flags.load.ToOptions());
+  const SceneStats stats = ComputeStats(scene);
+  const GroundGrid grid = GridFor(scene, flags.cell);
+  const Eigen::Vector3f lo = stats.bounds.min(), hi = stats.bounds.max();
+  if (flags.json) {
+    nlohmann::ordered_json j;
+    j["file"] = flags.file;
+    j["family"] = scene.info.family;
+    j["seed"] = scene.info.seed;
+    j["environment"] = std::string(EnvironmentName(scene.info.environment));
+    j["bounds_min"] = {lo.x(), lo.y(), lo.z()};
+    j["bounds_max"] = {hi.x(), hi.y(), hi.z()};
+    j["triangles"] = stats.triangles;
+    for (int l = 1; l < kNumPartLabels; ++l)
+      j["triangles_by_label"][std::string(LabelName(static_cast<PartLabel>(l)))] = stats.triangles_by_label[l];
+    j["instances"] = stats.instances;
+    j["ground_area_m2"] = grid.GroundArea();
+    j["walkable_area_m2"] = grid.FreeArea();
+    j["grid_cell_m"] = flags.cell;
+    for (int k = 0; k < kNumPoiKinds; ++k)
+      if (stats.pois_by_kind[k])
+        j["points_of_interest"][std::string(PoiKindName(static_cast<PoiKind>(k)))] = stats.pois_by_kind[k];
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("file:        %s\n", flags.file.c_str());
+  std::printf("family:      %s (%s), seed %llu\n", scene.info.family.c_str(),
+              std::string(EnvironmentName(scene.info.environment)).c_str(),
+              static_cast<unsigned long long>(scene.info.seed));
+  std::printf("bounds:      x [%.2f, %.2f]  y [%.2f, %.2f]  z [%.2f, %.2f] m (%.1f x %.1f x %.1f m)\n", lo.x(), hi.x(),
+              lo.y(), hi.y(), lo.z(), hi.z(), hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z());
+  std::string by_label;
+  for (int l = 1; l < kNumPartLabels; ++l)
+    if (stats.triangles_by_label[l])
+      by_label += fmt::format("{}{} {}", by_label.empty() ? "" : ", ", LabelName(static_cast<PartLabel>(l)),
+                              stats.triangles_by_label[l]);
+  std::printf("triangles:   %zu (%s)\n", stats.triangles, by_label.c_str());
+  std::printf("objects:     %zu instances, %zu meshes, %zu materials\n", stats.instances, scene.meshes.size(),
+              scene.materials.size());
+  std::printf("walkable:    %.1f m^2 of %.1f m^2 ground (%.1f%%) at %.2f m cells\n", grid.FreeArea(), grid.GroundArea(),
+              100.0 * grid.FreeArea() / std::max(grid.GroundArea(), 1e-9), flags.cell);
+  std::string pois;
+  for (int k = 0; k < kNumPoiKinds; ++k)
+    if (stats.pois_by_kind[k])
+      pois +=
+          fmt::format("{}{} {}", pois.empty() ? "" : ", ", PoiKindName(static_cast<PoiKind>(k)), stats.pois_by_kind[k]);
+  std::printf("destinations: %zu%s%s%s\n", scene.pois.size(), pois.empty() ? "" : " (", pois.c_str(),
+              pois.empty() ? "" : ")");
+}
+
+void RunMap(const MapFlags& flags) {
+  RequireExtension(flags.output, ".png", "output");
+  const Scene scene = LoadScene(flags.file, flags.load.ToOptions());
+  OverheadStyle style;
+  style.draw_pois = !flags.no_pois;
+  const Image<uint8_t> image = RenderOverheadMap(scene, GridFor(scene, flags.cell), style);
+  PrepareOutputFile(flags.output);
+  WritePng(flags.output, image);
+  LogInfo("wrote {} ({}x{})", flags.output, image.width(), image.height());
+}
+
+void RunFamilies(bool verbose) {
+  for (const FamilyInfo& family : Families()) {
+    std::printf("%-10s %-8s %s\n", family.name.c_str(), std::string(EnvironmentName(family.environment)).c_str(),
+                family.description.c_str());
+    if (!verbose) continue;
+    std::vector<ParamSpec> specs = family.params;
+    specs.insert(specs.end(), CommonParamSpecs().begin(), CommonParamSpecs().end());
+    for (const ParamSpec& spec : specs)
+      std::printf("    --set %s=%g   [%g, %g]%s  %s\n", spec.name.c_str(), spec.default_value, spec.min_value,
+                  spec.max_value, spec.integer ? " integer" : "", spec.description.c_str());
+  }
+}
+
+}  // namespace
+
+void RegisterSceneCommands(CLI::App& app, Action& action) {
+  CLI::App* scene = app.add_subcommand("scene", "make, inspect and draw scenes");
+  scene->require_subcommand(1);
+
+  auto make = std::make_shared<MakeFlags>();
+  CLI::App* make_cmd = scene->add_subcommand("make", "generate a procedural scene and write it as .glb or .obj");
+  make_cmd->add_option("--family", make->family, "scene family (see `futureloc scene families`)")->required();
+  make_cmd->add_option("--seed", make->seed, "random seed (any 64-bit integer, 0 included)")
+      ->check(kSeed)
+      ->capture_default_str();
+  make_cmd->add_option("--set", make->sets,
+                       "family option name=value (repeatable; `scene families --verbose` lists them)");
+  make_cmd->add_option("-o,--output", make->output, "output file, .glb or .obj")->required();
+  make_cmd->add_option("--map", make->map, "also write an overhead map PNG");
+  make_cmd->callback([make, &action] { action = [make] { RunMake(*make); }; });
+
+  auto info = std::make_shared<InfoFlags>();
+  CLI::App* info_cmd = scene->add_subcommand("info", "print bounds, triangle counts by label and walkable area");
+  info_cmd->add_option("file", info->file, "scene or mesh file (anything assimp reads)")->required();
+  info_cmd->add_flag("--json", info->json, "print JSON instead of text");
+  info_cmd->add_option("--cell", info->cell, "ground grid cell size, m")->capture_default_str();
+  AddLoadFlags(info_cmd, info->load);
+  info_cmd->callback([info, &action] { action = [info] { RunInfo(*info); }; });
+
+  auto map = std::make_shared<MapFlags>();
+  CLI::App* map_cmd = scene->add_subcommand("map", "draw an overhead map of a scene as PNG");
+  map_cmd->add_option("file", map->file, "scene or mesh file")->required();
+  map_cmd->add_option("-o,--output", map->output, "output PNG")->required();
+  map_cmd->add_option("--cell", map->cell, "metres per pixel")->capture_default_str();
+  map_cmd->add_flag("--no-pois", map->no_pois, "do not draw points of interest");
+  AddLoadFlags(map_cmd, map->load);
+  map_cmd->callback([map, &action] { action = [map] { RunMap(*map); }; });
+
+  auto verbose = std::make_shared<bool>(false);
+  CLI::App* families = scene->add_subcommand("families", "list the procedural families (one per line)");
+  families->add_flag("--verbose", *verbose, "also list each family's options");
+  families->callback([verbose, &action] { action = [verbose] { RunFamilies(*verbose); }; });
+}
+
+}  // namespace futureloc::app

@@ -1,0 +1,3 @@
+# Google Benchmark programs; bench/run_benchmarks.sh runs them all and the
+# whole-command timings, and writes the figures for docs/performance.md.
+futureloc_add_benchmark(scenes SOURCES scenes_bench.cc DEPS futureloc::scenes)

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Runs every benchmark program pinned to one core, then whole-command timings,
+# and writes the results under bench/results/<date>/ for docs/performance.md.
+#   bench/run_benchmarks.sh [build-dir]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+build_dir="${1:-build}"
+out="bench/results/$(date +%Y-%m-%d)"
+mkdir -p "$out"
+export LP_NUM_THREADS="${LP_NUM_THREADS:-1}"
+
+{
+  echo "date: $(date -Iseconds)"
+  echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //') ($(nproc) cores)"
+  echo "memory: $(free -g | awk '/Mem:/ {print $2}') GiB"
+  echo "os: $(. /etc/os-release && echo "$PRETTY_NAME")"
+  echo "compiler: $(c++ --version | head -1)"
+} > "$out/machine.txt"
+cat "$out/machine.txt"
+
+for program in "$build_dir"/bench/bench_*; do
+  [ -x "$program" ] || continue
+  name=$(basename "$program")
+  echo "== $name (one core)"
+  taskset -c 0 "$program" --benchmark_out="$out/$name.json" --benchmark_out_format=json --benchmark_counters_tabular=true
+done
+
+# Whole commands, median of 5 runs.
+time_command() {
+  local label="$1"
+  shift
+  local times=()
+  for _ in 1 2 3 4 5; do
+    local start end
+    start=$(date +%s.%N)
+    "$@" > /dev/null 2>&1
+    end=$(date +%s.%N)
+    times+=("$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.4f", b - a }')")
+  done
+  local median
+  median=$(printf '%s\n' "${times[@]}" | sort -n | sed -n 3p)
+  printf '%-40s %8.3f s (median of 5)\n' "$label" "$median" | tee -a "$out/commands.txt"
+}
+: > "$out/commands.txt"
+tmp=$(mktemp -d)
+time_command "scene make --family mall" "$build_dir/app/futureloc" scene make --family mall --seed 7 -o "$tmp/mall.glb"
+time_command "scene info mall.glb" "$build_dir/app/futureloc" scene info "$tmp/mall.glb"
+time_command "scene map mall.glb" "$build_dir/app/futureloc" scene map "$tmp/mall.glb" -o "$tmp/mall.png"
+time_command "demo" "$build_dir/app/futureloc" demo -o "$tmp/demo"
+rm -rf "$tmp"
+echo "results in $out"

@@ -1,0 +1,12 @@
+# core: shared vocabulary for every module. Depends on no other module.
+futureloc_add_library(core
+  SOURCES
+    camera.cc
+    error.cc
+    file_io.cc
+    geometry.cc
+    image_io.cc
+    log.cc
+    random.cc
+  PUBLIC_DEPS Eigen3::Eigen fmt::fmt
+  PRIVATE_DEPS PNG::PNG)

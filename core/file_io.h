@@ -1,0 +1,38 @@
+// File I/O that never loses data: every write goes to a temporary file in the
+// target's directory, is flushed and fsync'ed, and is renamed into place; the
+// directory is fsync'ed after the rename. A reader never sees a partial file
+// under a final name.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace futureloc {
+
+// Reads a whole file. Throws InputError("<path>: ...") when it does not
+// exist, is not a regular file, is empty (unless allow_empty) or is larger
+// than max_bytes.
+std::string ReadFileBytes(const std::filesystem::path& path, size_t max_bytes, bool allow_empty = false);
+
+// Writes `bytes` to `path` atomically (see above). Throws IoError.
+void AtomicWriteFile(const std::filesystem::path& path, std::string_view bytes);
+
+// Creates a directory and its parents; throws IoError when that fails or the
+// path exists and is not a directory.
+void EnsureDirectory(const std::filesystem::path& path);
+
+// Removes stale temporary files left by an interrupted AtomicWriteFile in `directory`.
+void RemoveStaleTemporaries(const std::filesystem::path& directory);
+
+// True for names AtomicWriteFile uses for its temporaries.
+bool IsTemporaryName(std::string_view file_name);
+
+// Test-only fault injection (docs/reliability.md): when the environment
+// variable FUTURELOC_FAIL_WRITE_AT=N is set, the N-th write or rename of the
+// process (counting from 1) fails as if the disk were full.
+void ResetWriteFaultCounter();
+
+}  // namespace futureloc

@@ -1,0 +1,6 @@
+# eval: corpus generation, evaluation and reports. Depends on every module before it.
+futureloc_add_library(eval
+  SOURCES
+    module_info.cc
+  PUBLIC_DEPS futureloc::core futureloc::scenes futureloc::predictor futureloc::render futureloc::sim
+  PRIVATE_DEPS futureloc::assimp)

@@ -1,0 +1,498 @@
+#include "scenes/scene_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <regex>
+#include <sstream>
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+#include <unistd.h>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/log.h"
+#include "scenes/mesh_precheck.h"
+
+namespace futureloc::scenes {
+namespace fs = std::filesystem;
+namespace {
+
+std::string Lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text;
+}
+
+// ---- Names in futureloc's own files ----------------------------------------
+
+std::string MeshNodeName(const Mesh& mesh) {
+  return fmt::format("{}:{}:{}", LabelName(mesh.label), mesh.instance_id, mesh.name);
+}
+
+struct ParsedMeshName {
+  PartLabel label;
+  uint32_t instance;
+  std::string name;
+};
+
+std::optional<ParsedMeshName> ParseMeshName(std::string_view text) {
+  const size_t first = text.find(':');
+  if (first == std::string_view::npos) return std::nullopt;
+  const size_t second = text.find(':', first + 1);
+  if (second == std::string_view::npos) return std::nullopt;
+  const auto label = ParseLabel(text.substr(0, first));
+  if (!label || *label == PartLabel::kUnknown) return std::nullopt;
+  uint32_t instance = 0;
+  const std::string_view id = text.substr(first + 1, second - first - 1);
+  const auto result = std::from_chars(id.data(), id.data() + id.size(), instance);
+  if (result.ec != std::errc() || result.ptr != id.data() + id.size() || instance == 0) return std::nullopt;
+  return ParsedMeshName{*label, instance, std::string(text.substr(second + 1))};
+}
+
+std::string RootName(const SceneInfo& info) {
+  return fmt::format("futureloc|family={}|seed={}|environment={}", info.family, info.seed,
+                     EnvironmentName(info.environment));
+}
+
+std::optional<SceneInfo> ParseRootName(std::string_view text) {
+  if (text.rfind("futureloc|", 0) != 0) return std::nullopt;
+  SceneInfo info;
+  std::string rest(text.substr(10));
+  std::stringstream stream(rest);
+  std::string item;
+  bool have_family = false, have_seed = false;
+  while (std::getline(stream, item, '|')) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) return std::nullopt;
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    if (key == "family") {
+      info.family = value;
+      have_family = true;
+    } else if (key == "seed") {
+      const auto r = std::from_chars(value.data(), value.data() + value.size(), info.seed);
+      if (r.ec != std::errc() || r.ptr != value.data() + value.size()) return std::nullopt;
+      have_seed = true;
+    } else if (key == "environment") {
+      info.environment = value == "indoor"    ? Environment::kIndoor
+                         : value == "outdoor" ? Environment::kOutdoor
+                                              : Environment::kUnknown;
+    }
+  }
+  if (!have_family || !have_seed) return std::nullopt;
+  return info;
+}
+
+// ---- Export ------------------------------------------------------------------
+
+std::unique_ptr<aiScene> ToAssimp(const Scene& scene) {
+  auto out = std::make_unique<aiScene>();
+  out->mRootNode = new aiNode(RootName(scene.info));
+  out->mNumMaterials = static_cast<unsigned>(scene.materials.size());
+  out->mMaterials = new aiMaterial*[out->mNumMaterials];
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    auto* material = new aiMaterial();
+    const aiString name(EncodeMaterialName(m));
+    material->AddProperty(&name, AI_MATKEY_NAME);
+    // Plain viewers see the pattern's first colour.
+    const aiColor4D base(m.color_a.x(), m.color_a.y(), m.color_a.z(), 1.0f);
+    const aiColor3D diffuse(m.color_a.x(), m.color_a.y(), m.color_a.z());
+    material->AddProperty(&base, 1, AI_MATKEY_BASE_COLOR);
+    material->AddProperty(&diffuse, 1, AI_MATKEY_COLOR_DIFFUSE);
+    out->mMaterials[i] = material;
+  }
+  out->mNumMeshes = static_cast<unsigned>(scene.meshes.size());
+  out->mMeshes = new aiMesh*[out->mNumMeshes];
+  const unsigned pois = static_cast<unsigned>(scene.pois.size());
+  out->mRootNode->mNumChildren = out->mNumMeshes + pois;
+  out->mRootNode->mChildren = new aiNode*[out->mRootNode->mNumChildren];
+  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+    const Mesh& mesh = scene.meshes[i];
+    auto* m = new aiMesh();
+    m->mName = aiString(MeshNodeName(mesh));
+    m->mMaterialIndex = mesh.material;
+    m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    m->mNumVertices = static_cast<unsigned>(mesh.positions.size());
+    m->mVertices = new aiVector3D[m->mNumVertices];
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+      m->mVertices[v] = aiVector3D(mesh.positions[v].x(), mesh.positions[v].y(), mesh.positions[v].z());
+    m->mNumFaces = static_cast<unsigned>(mesh.triangle_count());
+    m->mFaces = new aiFace[m->mNumFaces];
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      m->mFaces[f].mNumIndices = 3;
+      m->mFaces[f].mIndices = new unsigned[3];
+      for (int k = 0; k < 3; ++k) m->mFaces[f].mIndices[k] = mesh.indices[3 * f + k];
+    }
+    out->mMeshes[i] = m;
+    auto* node = new aiNode(MeshNodeName(mesh));
+    node->mParent = out->mRootNode;
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{static_cast<unsigned>(i)};
+    out->mRootNode->mChildren[i] = node;
+  }
+  for (unsigned p = 0; p < pois; ++p) {
+    const PointOfInterest& poi = scene.pois[p];
+    auto* node = new aiNode(fmt::format("poi:{}:{}", PoiKindName(poi.kind), p));
+    node->mParent = out->mRootNode;
+    node->mTransformation = aiMatrix4x4();
+    node->mTransformation.a4 = poi.position.x();
+    node->mTransformation.b4 = poi.position.y();
+    node->mTransformation.c4 = poi.position.z();
+    out->mRootNode->mChildren[out->mNumMeshes + p] = node;
+  }
+  return out;
+}
+
+void SaveGlb(const aiScene& scene, const fs::path& path) {
+  Assimp::Exporter exporter;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(&scene, "glb2");
+  if (!blob) throw IoError(path.string(), std::string("glTF export failed: ") + exporter.GetErrorString());
+  AtomicWriteFile(path, std::string_view(static_cast<const char*>(blob->data), blob->size));
+}
+
+void SaveObj(const aiScene& scene, const fs::path& path) {
+  // The OBJ exporter names its .mtl after the file it writes, so export into
+  // a private directory beside the target and rename both files into place,
+  // the .mtl first and the .obj last (a reader never sees an .obj without its .mtl).
+  const fs::path directory = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  const fs::path staging =
+      directory / fmt::format(".{}.fltmp-dir-{}", path.filename().string(), static_cast<long>(::getpid()));
+  std::error_code error;
+  fs::remove_all(staging, error);
+  fs::create_directory(staging, error);
+  if (error) throw IoError(staging.string(), "cannot create a staging directory: " + error.message());
+  const fs::path staged_obj = staging / path.filename();
+  const fs::path staged_mtl = staging / (path.stem().string() + ".mtl");
+  Assimp::Exporter exporter;
+  if (exporter.Export(&scene, "obj", staged_obj.string()) != AI_SUCCESS) {
+    fs::remove_all(staging, error);
+    throw IoError(path.string(), std::string("OBJ export failed: ") + exporter.GetErrorString());
+  }
+  try {
+    for (const fs::path& staged : {staged_mtl, staged_obj}) {
+      // AtomicWriteFile adds the fsync that assimp's writer does not.
+      AtomicWriteFile(directory / staged.filename(), ReadFileBytes(staged, size_t{1} << 34, true));
+    }
+  } catch (...) {
+    fs::remove_all(staging, error);
+    throw;
+  }
+  fs::remove_all(staging, error);
+}
+
+// ---- Import ------------------------------------------------------------------
+
+struct ImportedMesh {
+  Mesh mesh;
+  bool own_name = false;  // the name said label:instance:name
+  std::string node_name, material_name;
+};
+
+Eigen::Vector3f ToWorld(const aiVector3D& v, const LoadOptions& options) {
+  const float s = static_cast<float>(options.unit_scale);
+  if (options.up == UpAxis::kZ) return {s * v.x, s * v.z, -s * v.y};  // rotate -90 deg about X
+  return {s * v.x, s * v.y, s * v.z};
+}
+
+void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options, const std::string& source,
+                  Scene& scene, uint32_t& next_instance) {
+  // Triangle classification for the external meshes only.
+  const float cos_slope = static_cast<float>(std::cos(options.ground_max_slope_deg * M_PI / 180.0));
+  std::vector<std::vector<uint8_t>> is_ground(meshes.size());
+  if (!options.ground_pattern.empty()) {
+    const std::regex pattern(options.ground_pattern, std::regex::ECMAScript | std::regex::icase);
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      const bool match = std::regex_search(meshes[m].node_name, pattern) ||
+                         std::regex_search(meshes[m].mesh.name, pattern) ||
+                         std::regex_search(meshes[m].material_name, pattern);
+      is_ground[m].assign(meshes[m].mesh.triangle_count(), match ? 1 : 0);
+    }
+  } else {
+    // Area of upward near-horizontal triangles by height (5 cm bins).
+    std::map<long, double> area_by_level;
+    double total_up_area = 0.0;
+    const auto for_each_up = [&](auto visit) {
+      for (size_t m = 0; m < meshes.size(); ++m) {
+        const Mesh& mesh = meshes[m].mesh;
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+          const Eigen::Vector3f& a = mesh.positions[mesh.indices[3 * t]];
+          const Eigen::Vector3f& b = mesh.positions[mesh.indices[3 * t + 1]];
+          const Eigen::Vector3f& c = mesh.positions[mesh.indices[3 * t + 2]];
+          const Eigen::Vector3f n = (b - a).cross(c - a);
+          const float norm = n.norm();
+          if (norm <= 0.0f || n.y() < cos_slope * norm) continue;
+          visit(m, t, 0.5 * norm, (a.y() + b.y() + c.y()) / 3.0f);
+        }
+      }
+    };
+    for_each_up([&](size_t, size_t, double area, float y) {
+      area_by_level[static_cast<long>(std::floor(y / 0.05f))] += area;
+      total_up_area += area;
+    });
+    if (total_up_area <= 0.0)
+      throw InputError(source,
+                       "no detectable ground: the mesh has no upward-facing near-horizontal surface "
+                       "(check --up, or name the ground with --ground-pattern)");
+    // The lowest level that holds at least 10% of all upward area.
+    std::optional<float> ground_y;
+    for (const auto& [bin, area] : area_by_level)
+      if (area >= 0.10 * total_up_area) {
+        ground_y = static_cast<float>((bin + 0.5) * 0.05);
+        break;
+      }
+    if (!ground_y)
+      throw InputError(source,
+                       "no detectable ground: no single level holds a large share of the horizontal area "
+                       "(name the ground with --ground-pattern)");
+    for (size_t m = 0; m < meshes.size(); ++m) is_ground[m].assign(meshes[m].mesh.triangle_count(), 0);
+    const float tolerance = static_cast<float>(options.ground_level_tolerance_m);
+    for_each_up([&](size_t m, size_t t, double, float y) {
+      if (std::abs(y - *ground_y) <= tolerance) is_ground[m][t] = 1;
+    });
+  }
+  // Split each external mesh into its ground part and the rest.
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    ImportedMesh& im = meshes[m];
+    if (im.own_name) continue;
+    Mesh parts[2];
+    for (int g = 0; g < 2; ++g) {
+      parts[g].name = im.mesh.name;
+      parts[g].material = im.mesh.material;
+      parts[g].label = g ? PartLabel::kGround : PartLabel::kObstacle;
+      parts[g].instance_id = next_instance++;
+    }
+    for (size_t t = 0; t < im.mesh.triangle_count(); ++t) {
+      Mesh& target = parts[is_ground[m][t] ? 1 : 0];
+      for (int k = 0; k < 3; ++k) {
+        target.indices.push_back(static_cast<uint32_t>(target.positions.size()));
+        target.positions.push_back(im.mesh.positions[im.mesh.indices[3 * t + k]]);
+      }
+    }
+    for (Mesh& part : parts)
+      if (part.triangle_count() > 0) scene.meshes.push_back(std::move(part));
+  }
+}
+
+}  // namespace
+
+void LoadOptions::Check() const {
+  if (!std::isfinite(unit_scale) || unit_scale <= 0.0 || unit_scale > 1e4)
+    throw InputError("load options",
+                     fmt::format("unit scale {} must be a positive finite number up to 1e4", unit_scale));
+  if (!std::isfinite(ground_max_slope_deg) || ground_max_slope_deg < 0.0 || ground_max_slope_deg > 60.0)
+    throw InputError("load options", fmt::format("ground slope {} must lie in [0, 60] degrees", ground_max_slope_deg));
+  if (!std::isfinite(ground_level_tolerance_m) || ground_level_tolerance_m < 0.0 || ground_level_tolerance_m > 5.0)
+    throw InputError("load options", "ground level tolerance must lie in [0, 5] m");
+  if (!ground_pattern.empty()) {
+    try {
+      std::regex(ground_pattern, std::regex::ECMAScript | std::regex::icase);
+    } catch (const std::regex_error& e) {
+      throw InputError("load options",
+                       fmt::format("ground pattern '{}' is not a valid regular expression", ground_pattern));
+    }
+  }
+}
+
+std::string SupportedImportExtensions() {
+  Assimp::Importer importer;
+  std::string list;
+  importer.GetExtensionList(list);
+  return list;
+}
+
+void SaveScene(const Scene& scene, const fs::path& path) {
+  ValidateScene(scene, "scene to save as " + path.string());
+  const std::string ext = Lower(path.extension().string());
+  const std::unique_ptr<aiScene> ai = ToAssimp(scene);
+  if (ext == ".glb")
+    SaveGlb(*ai, path);
+  else if (ext == ".obj")
+    SaveObj(*ai, path);
+  else
+    throw InputError(path.string(), "unsupported output extension (use .glb or .obj)");
+}
+
+Scene LoadScene(const fs::path& path, const LoadOptions& options) {
+  options.Check();
+  const std::string source = path.string();
+  const std::string ext = Lower(path.extension().string());
+  {
+    // Our own checks first: assimp's validation runs after its parsers, so it
+    // cannot stop a parser's own memory bugs (docs/reliability.md).
+    const std::string bytes = ReadFileBytes(path, options.max_file_bytes);
+    PrecheckMeshFile(bytes, ext, source);
+  }
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_SortByPType | aiProcess_FindDegenerates;
+  const aiScene* ai = importer.ReadFile(path.string(), flags);
+  if (!ai) {
+    std::string why = importer.GetErrorString();
+    if (why.empty()) why = "assimp could not read it";
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    throw InputError(source, "cannot import: " + why);
+  }
+  if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw InputError(source, "the file describes an incomplete scene");
+  if (!ai->mRootNode) throw InputError(source, "the file has no scene graph");
+  if (ai->mFlags & AI_SCENE_FLAGS_VALIDATION_WARNING) LogWarning("{}: assimp reported validation warnings", source);
+
+  Scene scene;
+  if (const auto info = ParseRootName(ai->mRootNode->mName.C_Str())) scene.info = *info;
+  if (options.environment != Environment::kUnknown) scene.info.environment = options.environment;
+
+  // Materials: ours decode exactly; others get a procedural pattern by label later.
+  std::vector<std::optional<Material>> decoded(ai->mNumMaterials);
+  std::vector<std::string> material_names(ai->mNumMaterials);
+  for (unsigned i = 0; i < ai->mNumMaterials; ++i) {
+    aiString name;
+    ai->mMaterials[i]->Get(AI_MATKEY_NAME, name);
+    material_names[i] = name.C_Str();
+    decoded[i] = DecodeMaterialName(material_names[i]);
+    if (!decoded[i]) {
+      Material m;
+      m.name = material_names[i].empty() ? fmt::format("material_{}", i) : material_names[i];
+      aiColor3D diffuse(0.6f, 0.6f, 0.6f);
+      ai->mMaterials[i]->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
+      m.color_a = Eigen::Vector3f(diffuse.r, diffuse.g, diffuse.b).cwiseMax(0.05f).cwiseMin(0.95f);
+      if (!m.color_a.allFinite()) m.color_a.setConstant(0.6f);
+      m.color_b = 0.6f * m.color_a;
+      m.pattern = TexturePattern::kConcrete;
+      m.scale_m = 0.4f;
+      m.seed = i;
+      decoded[i] = m;
+    }
+  }
+  // futureloc's own materials keep their file order (so a round trip is
+  // exact); other materials are added when a mesh first uses them.
+  std::map<unsigned, uint32_t> material_index;
+  for (unsigned i = 0; i < ai->mNumMaterials; ++i)
+    if (DecodeMaterialName(material_names[i])) {
+      scene.materials.push_back(*decoded[i]);
+      material_index[i] = static_cast<uint32_t>(scene.materials.size() - 1);
+    }
+  const auto use_material = [&](unsigned ai_index) -> uint32_t {
+    auto it = material_index.find(ai_index);
+    if (it != material_index.end()) return it->second;
+    scene.materials.push_back(*decoded[ai_index]);
+    return material_index[ai_index] = static_cast<uint32_t>(scene.materials.size() - 1);
+  };
+
+  std::vector<ImportedMesh> meshes;
+  uint32_t max_own_instance = 0;
+  struct Pending {
+    const aiNode* node;
+    aiMatrix4x4 world_from_node;
+  };
+  std::vector<Pending> stack = {{ai->mRootNode, ai->mRootNode->mTransformation}};
+  size_t visited = 0;
+  while (!stack.empty()) {
+    const Pending top = stack.back();
+    stack.pop_back();
+    if (++visited > 10'000'000) throw InputError(source, "the scene graph is too large or cyclic");
+    const aiNode* node = top.node;
+    const std::string node_name = node->mName.C_Str();
+    if (node->mNumMeshes == 0 && node_name.rfind("poi:", 0) == 0) {
+      const size_t colon = node_name.find(':', 4);
+      const auto kind = ParsePoiKind(
+          std::string_view(node_name).substr(4, colon == std::string::npos ? std::string::npos : colon - 4));
+      const aiVector3D p(top.world_from_node.a4, top.world_from_node.b4, top.world_from_node.c4);
+      const Eigen::Vector3f position = ToWorld(p, options);
+      if (kind && position.allFinite()) scene.pois.push_back({*kind, position});
+    }
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      const unsigned mesh_index = node->mMeshes[k];
+      if (mesh_index >= ai->mNumMeshes) throw InputError(source, "a node refers to a mesh that does not exist");
+      const aiMesh* am = ai->mMeshes[mesh_index];
+      if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+      if (am->mMaterialIndex >= ai->mNumMaterials)
+        throw InputError(source, "a mesh refers to a material that does not exist");
+      ImportedMesh im;
+      im.node_name = node_name;
+      im.material_name = material_names[am->mMaterialIndex];
+      const std::string mesh_name = am->mName.C_Str();
+      // OBJ importers name a group's further per-material meshes after the
+      // material; the node keeps the group's name.
+      auto parsed = ParseMeshName(mesh_name);
+      if (!parsed) parsed = ParseMeshName(node_name);
+      if (parsed) {
+        im.own_name = true;
+        im.mesh.name = parsed->name;
+        im.mesh.label = parsed->label;
+        im.mesh.instance_id = parsed->instance;
+        max_own_instance = std::max(max_own_instance, parsed->instance);
+      } else {
+        im.mesh.name = mesh_name.empty() ? node_name : mesh_name;
+      }
+      im.mesh.material = use_material(am->mMaterialIndex);
+      if (!am->mVertices && am->mNumVertices > 0)
+        throw InputError(source, fmt::format("mesh '{}' has no vertex data", mesh_name));
+      im.mesh.positions.reserve(am->mNumVertices);
+      for (unsigned v = 0; v < am->mNumVertices; ++v) {
+        const aiVector3D p = top.world_from_node * am->mVertices[v];
+        const Eigen::Vector3f w = ToWorld(p, options);
+        if (!w.allFinite())
+          throw InputError(source, fmt::format("mesh '{}': vertex {} is not finite (NaN or Inf)", mesh_name, v));
+        if (w.cwiseAbs().maxCoeff() > kMaxSceneExtentM)
+          throw InputError(source,
+                           fmt::format("mesh '{}': vertex {} lies {:.3g} m from the origin, beyond the {:.0f} m "
+                                       "limit (wrong --unit-scale?)",
+                                       mesh_name, v, w.cwiseAbs().maxCoeff(), kMaxSceneExtentM));
+        im.mesh.positions.push_back(w);
+      }
+      for (unsigned f = 0; f < am->mNumFaces; ++f) {
+        const aiFace& face = am->mFaces[f];
+        if (face.mNumIndices != 3) continue;  // points and lines were sorted out; polygons triangulated
+        for (unsigned i = 0; i < 3; ++i) {
+          if (face.mIndices[i] >= am->mNumVertices)
+            throw InputError(source, fmt::format("mesh '{}': face {} refers to vertex {} of {}", mesh_name, f,
+                                                 face.mIndices[i], am->mNumVertices));
+          im.mesh.indices.push_back(face.mIndices[i]);
+        }
+      }
+      if (im.mesh.triangle_count() > 0) meshes.push_back(std::move(im));
+    }
+    // Push in reverse so that children are visited in file order.
+    for (unsigned c = node->mNumChildren; c-- > 0;)
+      if (node->mChildren[c])
+        stack.push_back({node->mChildren[c], top.world_from_node * node->mChildren[c]->mTransformation});
+  }
+  if (meshes.empty()) throw InputError(source, "the file holds zero triangles");
+
+  bool any_external = false;
+  for (ImportedMesh& im : meshes) {
+    if (im.own_name)
+      scene.meshes.push_back(std::move(im.mesh));
+    else
+      any_external = true;
+  }
+  if (any_external) {
+    uint32_t next_instance = max_own_instance + 1;
+    const bool has_own_ground = std::any_of(scene.meshes.begin(), scene.meshes.end(),
+                                            [](const Mesh& m) { return m.label == PartLabel::kGround; });
+    if (has_own_ground && options.ground_pattern.empty()) {
+      for (ImportedMesh& im : meshes)
+        if (!im.own_name) {
+          im.mesh.label = PartLabel::kObstacle;
+          im.mesh.instance_id = next_instance++;
+          scene.meshes.push_back(std::move(im.mesh));
+        }
+    } else {
+      DetectGround(meshes, options, source, scene, next_instance);
+    }
+  }
+  ValidateScene(scene, source);
+  return scene;
+}
+
+}  // namespace futureloc::scenes

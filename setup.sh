@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# futureloc setup: installs the Debian 12 packages the project needs (with
+# apt-get, as root or through sudo), builds in Release, then runs a job.
+#
+#   ./setup.sh demo     install, build, run the main job on the built-in default
+#   ./setup.sh test     install, build, run the whole test suite
+#   ./setup.sh build    install and build only
+#   ./setup.sh bench    install, build, run the benchmarks (bench/run_benchmarks.sh)
+#
+# Safe to rerun: packages already present are not reinstalled and the build
+# is incremental. Environment: BUILD_DIR (default build), JOBS (default: all
+# cores), DEMO_DIR (default futureloc-demo).
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")"
+job="${1:-demo}"
+build_dir="${BUILD_DIR:-build}"
+jobs="${JOBS:-$(nproc)}"
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config
+  # the libraries of the design: Bullet, assimp, OSMesa/EGL, Eigen, OpenCV, OMPL
+  libbullet-dev libassimp-dev libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libeigen3-dev libopencv-dev libompl-dev
+  # OMPL's CMake config links these four, which libompl-dev does not pull in
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
+  # small libraries
+  libnanoflann-dev libhnswlib-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libfmt-dev libpng-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}" >&2
+  if [ "$(id -u)" -eq 0 ]; then
+    as_root=()
+  elif command -v sudo >/dev/null 2>&1; then
+    as_root=(sudo)
+  else
+    echo "setup: error: need root (or sudo) to install: ${missing[*]}" >&2
+    exit 1
+  fi
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+echo "setup: building in ${build_dir} (Release, ${jobs} jobs)" >&2
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >&2
+cmake --build "$build_dir" -j "$jobs" >&2
+
+# llvmpipe's thread count is fixed so that renders repeat byte for byte.
+export LP_NUM_THREADS="${LP_NUM_THREADS:-1}"
+
+case "$job" in
+  demo)
+    exec "$build_dir/app/futureloc" demo -o "${DEMO_DIR:-futureloc-demo}"
+    ;;
+  test)
+    exec ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
+    ;;
+  build)
+    ;;
+  bench)
+    exec bench/run_benchmarks.sh "$build_dir"
+    ;;
+  *)
+    echo "setup: error: unknown job '$job' (use demo, test, build or bench)" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,14 @@
+# Tests mirror the module folders; each file is one CTest test named
+# "<module>/<file>" (see futureloc_add_test in cmake/Helpers.cmake).
+add_library(futureloc_test_utility STATIC test_utility/test_utility.cc test_utility/malformed_inputs.cc
+            test_utility/test_main.cc)
+target_include_directories(futureloc_test_utility PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(futureloc_test_utility PUBLIC futureloc::core GTest::gtest nlohmann_json::nlohmann_json)
+
+# Constructed scenes with known answers (for scenes, render, sim and eval tests).
+add_library(futureloc_test_scenes STATIC test_utility/synthetic_scenes.cc)
+target_link_libraries(futureloc_test_scenes PUBLIC futureloc::scenes)
+
+add_subdirectory(core)
+add_subdirectory(scenes)
+add_subdirectory(app)

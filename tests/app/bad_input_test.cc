@@ -1,0 +1,36 @@
+// The bad-input sweep over the command line: every entry point that reads a
+// file, on every kind of malformed file. Exit status 1 or 2 (never a
+// signal), one line on stderr naming the file, and no output left behind.
+#include <gtest/gtest.h>
+
+#include "core/file_io.h"
+#include "scenes/families.h"
+#include "scenes/scene_io.h"
+#include "tests/test_utility/malformed_inputs.h"
+#include "tests/test_utility/test_utility.h"
+
+namespace futureloc {
+namespace {
+
+TEST(BadInputSweep, SceneCommandsOnMalformedMeshes) {
+  const auto dir = testing::ScratchDir();
+  scenes::SaveScene(scenes::MakeScene("office", 1), dir / "valid.glb");
+  const auto inputs = testing::WriteMalformedMeshes(dir, ReadFileBytes(dir / "valid.glb", size_t{1} << 30));
+  for (const auto& input : inputs) {
+    const std::string png = (dir / "out" / (input.path.filename().string() + ".png")).string();
+    for (const auto& args : std::vector<std::vector<std::string>>{{"scene", "info", input.path.string()},
+                                                                  {"scene", "map", input.path.string(), "-o", png}}) {
+      const auto result = testing::RunFutureloc(args);
+      EXPECT_FALSE(result.signaled) << args[1] << " " << input.path << " died with signal " << result.signal;
+      EXPECT_EQ(result.exit_code, 1) << args[1] << " " << input.path << ": " << result.err;
+      const auto lines = testing::Lines(result.err);
+      ASSERT_EQ(lines.size(), 1u) << result.err;
+      EXPECT_NE(lines[0].find(input.path.string()), std::string::npos) << lines[0];
+      EXPECT_TRUE(result.out.empty());
+    }
+    EXPECT_FALSE(std::filesystem::exists(png)) << "an output was written for " << input.path;
+  }
+}
+
+}  // namespace
+}  // namespace futureloc

@@ -1,0 +1,8 @@
+set(SCENE_TEST_DEPS futureloc::scenes futureloc_test_scenes)
+futureloc_add_test(scenes determinism DEPS ${SCENE_TEST_DEPS})
+futureloc_add_test(scenes round_trip DEPS ${SCENE_TEST_DEPS})
+futureloc_add_test(scenes families DEPS ${SCENE_TEST_DEPS})
+futureloc_add_test(scenes external_mesh DEPS ${SCENE_TEST_DEPS})
+futureloc_add_test(scenes ground_grid DEPS ${SCENE_TEST_DEPS})
+futureloc_add_test(scenes overhead_map DEPS ${SCENE_TEST_DEPS} futureloc::opencv)
+futureloc_add_test(scenes bad_input DEPS ${SCENE_TEST_DEPS})

@@ -1,0 +1,31 @@
+// Helpers shared by the tests: a scratch directory per test and a way to run
+// the `futureloc` program and capture what it prints.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace futureloc::testing {
+
+// A fresh, empty directory for the running test (removed and recreated on each call).
+std::filesystem::path ScratchDir();
+
+void WriteTextFile(const std::filesystem::path& path, const std::string& text);
+std::string ReadTextFile(const std::filesystem::path& path);
+
+struct CommandResult {
+  int exit_code = -1;  // valid when !signaled
+  bool signaled = false;
+  int signal = 0;
+  std::string out;
+  std::string err;
+};
+
+// Runs the futureloc binary (FUTURELOC_BIN, set by CTest) with `args`.
+CommandResult RunFutureloc(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {});
+
+// The lines of `text`, without empty ones.
+std::vector<std::string> Lines(const std::string& text);
+
+}  // namespace futureloc::testing
