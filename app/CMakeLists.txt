@@ -3,6 +3,7 @@ add_executable(futureloc
   cli.cc
   demo_command.cc
   main.cc
+  render_command.cc
   scene_commands.cc
   version_command.cc)
 target_include_directories(futureloc PRIVATE ${PROJECT_SOURCE_DIR})

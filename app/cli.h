@@ -19,6 +19,7 @@ using Action = std::function<void()>;
 void RegisterSceneCommands(CLI::App& app, Action& action);
 void RegisterDemoCommand(CLI::App& app, Action& action);
 void RegisterVersionCommand(CLI::App& app, Action& action);
+void RegisterRenderCommand(CLI::App& app, Action& action);
 
 // --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
 struct LoadFlags {

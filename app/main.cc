@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   app::Action action;
   app::RegisterDemoCommand(app, action);
   app::RegisterSceneCommands(app, action);
+  app::RegisterRenderCommand(app, action);
   app::RegisterVersionCommand(app, action);
   try {
     app.parse(argc, argv);

@@ -1,3 +1,4 @@
 # Google Benchmark programs; bench/run_benchmarks.sh runs them all and the
 # whole-command timings, and writes the figures for docs/performance.md.
 futureloc_add_benchmark(scenes SOURCES scenes_bench.cc DEPS futureloc::scenes)
+futureloc_add_benchmark(render SOURCES render_bench.cc DEPS futureloc::render)

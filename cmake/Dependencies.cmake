@@ -57,9 +57,17 @@ add_library(futureloc::ompl INTERFACE IMPORTED)
 target_include_directories(futureloc::ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(futureloc::ompl INTERFACE ${OMPL_LIBRARIES})
 
-# OSMesa has no CMake config; pkg-config it is.
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-add_library(futureloc::osmesa ALIAS PkgConfig::OSMESA)
+# Render backends: at least one of OSMesa and EGL. OSMesa has no CMake config;
+# pkg-config it is. Mesa 25.1 removed OSMesa: there the build goes on with EGL
+# alone and `--gl osmesa` says it is not built in.
+set(FUTURELOC_HAVE_OSMESA OFF)
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+if(OSMESA_FOUND)
+  set(FUTURELOC_HAVE_OSMESA ON)
+  add_library(futureloc::osmesa ALIAS PkgConfig::OSMESA)
+else()
+  message(WARNING "OSMesa not found: the OSMesa render backend is disabled")
+endif()
 
 # EGL (libglvnd) for the surfaceless backend. Optional: without it the EGL
 # backend is compiled out and `--gl egl` says so.
@@ -72,6 +80,9 @@ if(FUTURELOC_WITH_EGL)
   else()
     message(WARNING "EGL not found: the EGL render backend is disabled")
   endif()
+endif()
+if(NOT FUTURELOC_HAVE_OSMESA AND NOT FUTURELOC_HAVE_EGL)
+  message(FATAL_ERROR "futureloc needs OSMesa (libosmesa6-dev) or EGL (libegl-dev) to render")
 endif()
 
 # Small libraries.

@@ -2,11 +2,13 @@
 futureloc_add_library(core
   SOURCES
     camera.cc
+    camera_io.cc
     error.cc
     file_io.cc
     geometry.cc
     image_io.cc
     log.cc
+    npy.cc
     random.cc
-  PUBLIC_DEPS Eigen3::Eigen fmt::fmt
+  PUBLIC_DEPS Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE_DEPS PNG::PNG)

@@ -1,12 +1,16 @@
 #include "render/module_info.h"
 
-#include <GL/osmesa.h>
 #include <fmt/format.h>
+
+#include "render/gl_context.h"
 
 namespace futureloc::render {
 
 std::string LibraryVersions() {
-  return fmt::format("OSMesa {}.{}.{}", OSMESA_MAJOR_VERSION, OSMESA_MINOR_VERSION, OSMESA_PATCH_VERSION);
+  std::string backends;
+  for (GlBackend backend : {GlBackend::kOsMesa, GlBackend::kEgl})
+    if (GlBackendCompiled(backend)) backends += (backends.empty() ? "" : ", ") + std::string(GlBackendName(backend));
+  return fmt::format("OSMesa/EGL backends built: {} (default {})", backends, GlBackendName(DefaultGlBackend()));
 }
 
 }  // namespace futureloc::render

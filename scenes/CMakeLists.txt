@@ -16,6 +16,7 @@ futureloc_add_library(scenes
     layout.cc
     mesh_precheck.cc
     overhead_map.cc
+    person.cc
     props.cc
     scene.cc
     scene_io.cc

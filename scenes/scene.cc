@@ -115,6 +115,9 @@ void ValidateScene(const Scene& scene, std::string_view source) {
     if (static_cast<int>(mesh.label) >= kNumPartLabels || mesh.label == PartLabel::kUnknown)
       throw InputError(source, where + " has no valid part label");
     if (mesh.instance_id == 0) throw InputError(source, where + " has instance id 0 (ids start at 1)");
+    if (mesh.instance_id >= kAgentInstanceBase)
+      throw InputError(source, fmt::format("{} has instance id {}, beyond the {} a scene may use", where,
+                                           mesh.instance_id, kAgentInstanceBase - 1));
     if (mesh.material >= scene.materials.size())
       throw InputError(source,
                        fmt::format("{} refers to material {} of {}", where, mesh.material, scene.materials.size()));

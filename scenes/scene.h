@@ -120,6 +120,18 @@ struct Scene {
   bool operator==(const Scene&) const = default;
 };
 
+// Label images pack a part label and an instance id into 32 bits:
+// bits 24-31 the PartLabel, bits 0-23 the instance id. 0 is "nothing" (sky, background).
+inline constexpr uint32_t kMaxInstanceId = (1u << 24) - 1;
+// People drawn at per-frame poses get instance ids from here up, so they never
+// collide with a scene's own objects.
+inline constexpr uint32_t kAgentInstanceBase = 1u << 23;
+inline constexpr uint32_t EncodeLabel(PartLabel label, uint32_t instance_id) {
+  return (static_cast<uint32_t>(label) << 24) | (instance_id & kMaxInstanceId);
+}
+inline constexpr PartLabel LabelOf(uint32_t code) { return static_cast<PartLabel>(code >> 24); }
+inline constexpr uint32_t InstanceOf(uint32_t code) { return code & kMaxInstanceId; }
+
 // Limits on what futureloc accepts as a scene (docs/scenes.md).
 inline constexpr double kMaxSceneExtentM = 20000.0;  // 20 km
 inline constexpr size_t kMaxSceneTriangles = 20'000'000;

@@ -11,4 +11,5 @@ target_link_libraries(futureloc_test_scenes PUBLIC futureloc::scenes)
 
 add_subdirectory(core)
 add_subdirectory(scenes)
+add_subdirectory(render)
 add_subdirectory(app)

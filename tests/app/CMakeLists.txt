@@ -1,2 +1,2 @@
-futureloc_add_test(app cli DEPS futureloc::core)
+futureloc_add_test(app cli DEPS futureloc::core nlohmann_json::nlohmann_json)
 futureloc_add_test(app bad_input DEPS futureloc::scenes)

@@ -18,8 +18,11 @@ TEST(BadInputSweep, SceneCommandsOnMalformedMeshes) {
   const auto inputs = testing::WriteMalformedMeshes(dir, ReadFileBytes(dir / "valid.glb", size_t{1} << 30));
   for (const auto& input : inputs) {
     const std::string png = (dir / "out" / (input.path.filename().string() + ".png")).string();
-    for (const auto& args : std::vector<std::vector<std::string>>{{"scene", "info", input.path.string()},
-                                                                  {"scene", "map", input.path.string(), "-o", png}}) {
+    const std::string frame = (dir / "out" / (input.path.filename().string() + "_frame")).string();
+    for (const auto& args : std::vector<std::vector<std::string>>{
+             {"scene", "info", input.path.string()},
+             {"scene", "map", input.path.string(), "-o", png},
+             {"render", "--scene", input.path.string(), "--at", "0,0", "-o", frame}}) {
       const auto result = testing::RunFutureloc(args);
       EXPECT_FALSE(result.signaled) << args[1] << " " << input.path << " died with signal " << result.signal;
       EXPECT_EQ(result.exit_code, 1) << args[1] << " " << input.path << ": " << result.err;
@@ -29,6 +32,7 @@ TEST(BadInputSweep, SceneCommandsOnMalformedMeshes) {
       EXPECT_TRUE(result.out.empty());
     }
     EXPECT_FALSE(std::filesystem::exists(png)) << "an output was written for " << input.path;
+    EXPECT_FALSE(std::filesystem::exists(frame)) << "an output was written for " << input.path;
   }
 }
 

@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "core/npy.h"
 #include "tests/test_utility/test_utility.h"
 
 namespace futureloc {
@@ -95,10 +98,39 @@ TEST(Cli, DemoWritesEveryFamily) {
   EXPECT_NE(result.out.find(dir.string()), std::string::npos) << "the demo says where its output is";
 }
 
+TEST(Cli, RenderWritesAPairDepthAndLabels) {
+  const auto dir = testing::ScratchDir();
+  const std::string glb = (dir / "street.glb").string();
+  ASSERT_EQ(RunFutureloc({"-q", "scene", "make", "--family", "street", "--seed", "2", "-o", glb}).exit_code, 0);
+  const auto out = dir / "frame";
+  const auto result = RunFutureloc({"render", "--scene", glb, "--at", "0,6", "--yaw", "90", "--pitch", "10",
+                                    "--height", "1.7", "--size", "320x240", "--right-depth", "--person", "5,6,270",
+                                    "-o", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  for (const char* file : {"left.png", "right.png", "depth_mm.png", "depth.npy", "depth_color.png", "labels.png",
+                           "labels.npy", "right_depth.npy", "camera.json"})
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  const Image<uint16_t> mm = DecodePngGray16(ReadFileBytes(out / "depth_mm.png", 1 << 26), "depth_mm.png");
+  const Image<float> depth = NpyToFloatImage(ReadNpy(out / "depth.npy"), "depth.npy");
+  ASSERT_EQ(mm.width(), 320);
+  ASSERT_EQ(depth.width(), 320);
+  int compared = 0;
+  for (size_t i = 0; i < depth.size(); i += 13) {
+    if (depth.data()[i] <= 0.0f || depth.data()[i] > 65.0f) continue;
+    EXPECT_NEAR(mm.data()[i], depth.data()[i] * 1000.0f, 0.51f);
+    ++compared;
+  }
+  EXPECT_GT(compared, 1000);
+  const auto camera = nlohmann::json::parse(testing::ReadTextFile(out / "camera.json"));
+  EXPECT_EQ(camera["intrinsics"]["width"], 320);
+  EXPECT_DOUBLE_EQ(camera["baseline_m"].get<double>(), 0.1);
+  EXPECT_NEAR(camera["world_from_left_camera"][1][3].get<double>(), 1.7, 1e-9) << "eye height on flat ground";
+}
+
 TEST(Cli, VersionNamesTheLibraries) {
   const auto result = RunFutureloc({"version"});
   ASSERT_EQ(result.exit_code, 0);
-  for (const char* library : {"assimp", "OpenCV", "OSMesa", "Bullet", "OMPL"})
+  for (const char* library : {"assimp", "OpenCV", "osmesa", "Bullet", "OMPL"})
     EXPECT_NE(result.out.find(library), std::string::npos) << library;
 }
 

@@ -1,0 +1,8 @@
+set(RENDER_TEST_DEPS futureloc::render futureloc_test_scenes)
+futureloc_add_test(render depth DEPS ${RENDER_TEST_DEPS})
+futureloc_add_test(render stereo_geometry DEPS ${RENDER_TEST_DEPS} futureloc::opencv)
+futureloc_add_test(render labels DEPS ${RENDER_TEST_DEPS})
+futureloc_add_test(render determinism DEPS ${RENDER_TEST_DEPS})
+futureloc_add_test(render golden DEPS ${RENDER_TEST_DEPS})
+futureloc_add_test(render people DEPS ${RENDER_TEST_DEPS})
+futureloc_add_test(render bad_input DEPS ${RENDER_TEST_DEPS})
