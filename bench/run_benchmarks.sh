@@ -23,6 +23,11 @@ for program in "$build_dir"/bench/bench_*; do
   name=$(basename "$program")
   echo "== $name (one core)"
   taskset -c 0 "$program" --benchmark_out="$out/$name.json" --benchmark_out_format=json --benchmark_counters_tabular=true
+  if [ "$name" = bench_render ]; then
+    echo "== $name (llvmpipe on two threads, two cores)"
+    LP_NUM_THREADS=2 taskset -c 0,1 "$program" --benchmark_out="$out/${name}_2threads.json" \
+      --benchmark_out_format=json --benchmark_counters_tabular=true
+  fi
 done
 
 # Whole commands, median of 5 runs.
