@@ -20,6 +20,7 @@ void RegisterSceneCommands(CLI::App& app, Action& action);
 void RegisterDemoCommand(CLI::App& app, Action& action);
 void RegisterVersionCommand(CLI::App& app, Action& action);
 void RegisterRenderCommand(CLI::App& app, Action& action);
+void RegisterSimulateCommand(CLI::App& app, Action& action);
 
 // --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
 struct LoadFlags {

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   app::RegisterDemoCommand(app, action);
   app::RegisterSceneCommands(app, action);
   app::RegisterRenderCommand(app, action);
+  app::RegisterSimulateCommand(app, action);
   app::RegisterVersionCommand(app, action);
   try {
     app.parse(argc, argv);

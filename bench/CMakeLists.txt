@@ -2,3 +2,4 @@
 # whole-command timings, and writes the figures for docs/performance.md.
 futureloc_add_benchmark(scenes SOURCES scenes_bench.cc DEPS futureloc::scenes)
 futureloc_add_benchmark(render SOURCES render_bench.cc DEPS futureloc::render)
+futureloc_add_benchmark(sim SOURCES sim_bench.cc DEPS futureloc::sim)

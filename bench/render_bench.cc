@@ -39,7 +39,8 @@ std::vector<Rigid3> Poses(const scenes::Scene& scene, int count) {
 const Fixture& Scene(int64_t which) {
   static const Fixture fixtures[2] = {
       [] {
-        Fixture f{"park ~50k triangles", scenes::MakeScene("park", 1, {{"density", 3}, {"trees", 110}, {"bushes", 60}}), {}};
+        Fixture f{
+            "park ~50k triangles", scenes::MakeScene("park", 1, {{"density", 3}, {"trees", 110}, {"bushes", 60}}), {}};
         f.poses = Poses(f.scene, 16);
         return f;
       }(),
@@ -68,7 +69,8 @@ void BM_StereoFrame(benchmark::State& state) {
   render::StereoRenderer& renderer = Renderer(state.range(0));
   size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(renderer.Render(f.poses[i++ % f.poses.size()]));
-  state.counters["stereo_fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["stereo_fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["triangles"] = static_cast<double>(renderer.scene_triangles());
   state.SetLabel(f.label);
 }
@@ -78,7 +80,8 @@ void BM_BareFrame(benchmark::State& state) {
   render::StereoRenderer& renderer = Renderer(state.range(0));
   size_t i = 0;
   for (auto _ : state) renderer.RenderBare(f.poses[i++ % f.poses.size()]);
-  state.counters["stereo_fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["stereo_fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel(f.label);
 }
 

@@ -19,7 +19,4 @@ Image<uint8_t> ColorizeDepth(const DepthImage& depth, float max_depth_m = 0.0f);
 // Labels in colour: hue by part label, shade by instance; black for nothing.
 Image<uint8_t> ColorizeLabels(const LabelImage& labels);
 
-// A colour map from 0 (dark blue) through green and yellow to 1 (dark red).
-void ColorMap(float t, uint8_t rgb[3]);
-
 }  // namespace futureloc::render

@@ -1,6 +1,15 @@
-# sim: walkers, crowds, planning and the collision world. Depends on core and scenes.
+# sim: the Bullet world, the walkable map, OMPL planning, walkers, gaze and
+# crowds, episodes. Depends on core and scenes.
 futureloc_add_library(sim
   SOURCES
+    collision_world.cc
+    episode.cc
+    episode_io.cc
+    episode_map.cc
+    gaze.cc
     module_info.cc
+    motion.cc
+    planner.cc
+    walkable_map.cc
   PUBLIC_DEPS futureloc::core futureloc::scenes
-  PRIVATE_DEPS futureloc::bullet futureloc::ompl)
+  PRIVATE_DEPS futureloc::bullet futureloc::ompl futureloc::opencv nlohmann_json::nlohmann_json)

@@ -127,6 +127,32 @@ TEST(Cli, RenderWritesAPairDepthAndLabels) {
   EXPECT_NEAR(camera["world_from_left_camera"][1][3].get<double>(), 1.7, 1e-9) << "eye height on flat ground";
 }
 
+TEST(Cli, SimulateWritesAnEpisodeAndItsMap) {
+  const auto dir = testing::ScratchDir();
+  const std::string glb = (dir / "office.glb").string();
+  ASSERT_EQ(RunFutureloc({"-q", "scene", "make", "--family", "office", "--seed", "2", "-o", glb}).exit_code, 0);
+  const std::string episode = (dir / "ep.json").string();
+  const auto result = RunFutureloc({"simulate", "--scene", glb, "--seed", "3", "--duration", "20", "--crowd", "3",
+                                    "--camera-offset", "0", "-0.05", "0.05", "-o", episode});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(result.out.empty());
+  const auto j = nlohmann::json::parse(testing::ReadTextFile(episode));
+  EXPECT_EQ(j["format"], "futureloc-episode");
+  EXPECT_EQ(j["frames"], 601);
+  EXPECT_EQ(j["crowd"].size(), 3u);
+  EXPECT_GT(std::filesystem::file_size(dir / "ep.png"), 1000u);
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"simulate", "--scene", glb, "--planner", "astar", "-o", episode},
+           {"simulate", "--scene", glb, "--duration", "0", "-o", episode},
+           {"simulate", "--scene", glb, "--crowd", "-2", "-o", episode},
+           {"simulate", "--scene", glb, "--rate", "nan", "-o", episode},
+           {"simulate", "--scene", glb, "-o", (dir / "ep.txt").string()}}) {
+    const auto bad = RunFutureloc(args);
+    EXPECT_EQ(bad.exit_code, 2) << args[3] << ": " << bad.err;
+    EXPECT_EQ(Lines(bad.err).size(), 1u) << bad.err;
+  }
+}
+
 TEST(Cli, VersionNamesTheLibraries) {
   const auto result = RunFutureloc({"version"});
   ASSERT_EQ(result.exit_code, 0);

@@ -1,0 +1,106 @@
+// futureloc simulate: a camera wearer and a crowd walking through a scene.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "app/cli.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/log.h"
+#include "scenes/scene_io.h"
+#include "sim/collision_world.h"
+#include "sim/episode.h"
+#include "sim/episode_map.h"
+#include "sim/walkable_map.h"
+
+namespace futureloc::app {
+namespace {
+
+struct SimulateFlags {
+  std::string scene;
+  uint64_t seed = 0;
+  double duration = 600.0;
+  double rate = 30.0;
+  int crowd = 8;
+  std::string planner = "rrtconnect";
+  std::vector<double> camera_offset;
+  std::string output;
+  std::string map;
+  bool no_map = false;
+  LoadFlags load;
+};
+
+void RunSimulate(const SimulateFlags& flags) {
+  RequireExtension(flags.output, ".json", "output");
+  sim::EpisodeOptions options;
+  options.seed = flags.seed;
+  options.duration_s = flags.duration;
+  options.rate_hz = flags.rate;
+  options.crowd = flags.crowd;
+  const auto planner = sim::ParsePlanner(flags.planner);
+  if (!planner)
+    throw UsageError(fmt::format("--planner must be rrtconnect, rrtstar or prmstar, not '{}'", flags.planner));
+  options.plan.planner = *planner;
+  if (!flags.camera_offset.empty()) {
+    if (flags.camera_offset.size() != 3) throw UsageError("--camera-offset takes dx dy dz (m, camera axes)");
+    options.eye_from_camera.translation() =
+        Eigen::Vector3d(flags.camera_offset[0], flags.camera_offset[1], flags.camera_offset[2]);
+  }
+  try {
+    options.Check();
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const scenes::Scene scene = scenes::LoadScene(flags.scene, flags.load.ToOptions());
+  const sim::CollisionWorld world(scene);
+  const sim::WalkableMap map = [&] {
+    try {
+      return sim::WalkableMap(scene, world);
+    } catch (const InputError& e) {
+      throw InputError(flags.scene, e.what());
+    }
+  }();
+  LogInfo("{}: {:.0f} m^2 walkable, {} Bullet checks at its boundary", flags.scene, map.WalkableArea(),
+          map.bullet_checks());
+  sim::Episode episode = sim::SimulateEpisode(scene, world, map, options);
+  episode.scene_file = flags.scene;
+  PrepareOutputFile(flags.output);
+  sim::WriteEpisode(flags.output, episode);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  LogInfo("wrote {}: {} frames ({:.0f} s at {} Hz), {} legs, crowd of {}, {} planning failures, {:.1f} s", flags.output,
+          episode.frame_count(), episode.times.empty() ? 0.0 : episode.times.back(), episode.rate_hz,
+          episode.legs.size(), episode.crowd.size(), episode.planning_failures, seconds);
+  if (!flags.no_map) {
+    std::filesystem::path map_path = flags.map.empty() ? std::filesystem::path(flags.output).replace_extension(".png")
+                                                       : std::filesystem::path(flags.map);
+    RequireExtension(map_path, ".png", "map");
+    WritePng(map_path, sim::RenderEpisodeMap(scene, map.grid(), episode));
+    LogInfo("wrote {}", map_path.string());
+  }
+}
+
+}  // namespace
+
+void RegisterSimulateCommand(CLI::App& app, Action& action) {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* cmd = app.add_subcommand("simulate", "walk a camera wearer and a crowd through a scene; write the episode");
+  cmd->add_option("--scene", flags->scene, "scene or mesh file")->required();
+  cmd->add_option("--seed", flags->seed, "episode seed")->check(kSeed)->capture_default_str();
+  cmd->add_option("--duration", flags->duration, "seconds to simulate")->capture_default_str();
+  cmd->add_option("--rate", flags->rate, "frames per second")->capture_default_str();
+  cmd->add_option("--crowd", flags->crowd, "other pedestrians")->capture_default_str();
+  cmd->add_option("--planner", flags->planner, "rrtconnect, rrtstar or prmstar")->capture_default_str();
+  cmd->add_option("--camera-offset", flags->camera_offset,
+                  "camera position relative to the eyes: dx dy dz (m, camera axes)")
+      ->expected(3);
+  cmd->add_option("-o,--output", flags->output, "episode file (.json)")->required();
+  cmd->add_option("--map", flags->map, "overhead picture of the paths (default: the output with .png)");
+  cmd->add_flag("--no-map", flags->no_map, "do not draw the overhead picture");
+  AddLoadFlags(cmd, flags->load);
+  cmd->callback([flags, &action] { action = [flags] { RunSimulate(*flags); }; });
+}
+
+}  // namespace futureloc::app

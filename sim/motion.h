@@ -1,0 +1,52 @@
+// Walking along a planned path: a speed profile with the walker's preferred
+// speed, smooth acceleration and deceleration, slowing in turns (lateral
+// acceleration bounded), stopping at the destination, and an extra speed cap
+// for yielding to other people.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace futureloc::sim {
+
+struct SpeedLimits {
+  double preferred_mps = 1.1;
+  double max_acceleration = 0.6;          // m/s^2
+  double max_deceleration = 0.9;          // m/s^2
+  double max_lateral_acceleration = 0.5;  // m/s^2: v <= sqrt(a / curvature) in turns
+  double min_turn_speed_mps = 0.25;       // people shuffle round a sharp corner, they do not stop
+
+  void Check() const;  // throws InputError
+};
+
+class PathFollower {
+ public:
+  PathFollower() = default;
+  // Resamples the path every 0.1 m and precomputes the speed limit along it.
+  PathFollower(const std::vector<Eigen::Vector2d>& path, const SpeedLimits& limits, double initial_speed = 0.0);
+
+  // Advances by dt; `speed_cap` (>= 0) is the yielding limit.
+  void Step(double dt, double speed_cap);
+
+  Eigen::Vector2d position() const { return PointAt(s_); }
+  // Unit tangent of the path at the current position.
+  Eigen::Vector2d tangent() const;
+  // The path point `distance` metres further along (clamped to the end).
+  Eigen::Vector2d PointAhead(double distance) const { return PointAt(s_ + distance); }
+  double speed() const { return v_; }
+  double arc_length() const { return s_; }
+  double length() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
+  bool done() const { return s_ >= length() - 1e-9 && v_ <= 1e-9; }
+  // The speed limit from the profile at the current position.
+  double limit_here() const;
+
+ private:
+  Eigen::Vector2d PointAt(double s) const;
+  std::vector<Eigen::Vector2d> points_;
+  std::vector<double> cumulative_;
+  std::vector<double> limit_;
+  SpeedLimits limits_;
+  double s_ = 0.0, v_ = 0.0;
+};
+
+}  // namespace futureloc::sim

@@ -1,0 +1,254 @@
+#include "sim/walkable_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace futureloc::sim {
+namespace {
+
+// Squared Euclidean distance transform along one line (Felzenszwalb and
+// Huttenlocher's lower envelope of parabolas): out[q] = min_p (q - p)^2 + f[p].
+// "No obstacle" is a large finite value, which the envelope handles without
+// special cases.
+void DistanceTransform1D(const std::vector<double>& f, std::vector<double>& out, std::vector<int>& v,
+                         std::vector<double>& z) {
+  const int n = static_cast<int>(f.size());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  int k = 0;
+  v[0] = 0;
+  z[0] = -kInf;
+  z[1] = kInf;
+  const auto intersect = [&](int q, int p) {
+    return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) / (2.0 * (q - p));
+  };
+  for (int q = 1; q < n; ++q) {
+    double s = intersect(q, v[k]);
+    while (s <= z[k]) {
+      --k;
+      s = intersect(q, v[k]);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    out[q] = static_cast<double>(q - v[k]) * (q - v[k]) + f[v[k]];
+  }
+}
+
+}  // namespace
+
+void WalkableMapOptions::Check() const {
+  const auto bad = [](double v, double lo, double hi) { return !std::isfinite(v) || v < lo || v > hi; };
+  if (bad(cell_m, 0.02, 1.0))
+    throw InputError("walkable map options", fmt::format("cell {} m must lie in [0.02, 1]", cell_m));
+  if (bad(radius_m, 0.05, 2.0))
+    throw InputError("walkable map options", fmt::format("radius {} m must lie in [0.05, 2]", radius_m));
+  if (bad(margin_m, 0.0, 0.5))
+    throw InputError("walkable map options", fmt::format("margin {} m must lie in [0, 0.5]", margin_m));
+  if (bad(height_m, 0.5, 3.0))
+    throw InputError("walkable map options", fmt::format("height {} m must lie in [0.5, 3]", height_m));
+  if (bad(step_height_m, 0.0, 0.5) || height_m <= step_height_m + 2 * radius_m)
+    throw InputError("walkable map options", "step height must lie in [0, 0.5] m and below the capsule");
+}
+
+WalkableMap::WalkableMap(const scenes::Scene& scene, const CollisionWorld& world, const WalkableMapOptions& options)
+    : options_(options) {
+  options_.Check();
+  scenes::GroundGridOptions grid_options;
+  grid_options.cell_m = options_.cell_m;
+  grid_options.step_height_m = options_.step_height_m;
+  grid_options.clearance_height_m = options_.height_m;
+  grid_options.margin_m = std::max(0.5, 2.0 * options_.radius_m);
+  grid_ = scenes::RasterizeGround(scene, grid_options);
+  const int cols = grid_.cols, rows = grid_.rows;
+  const size_t n = static_cast<size_t>(cols) * rows;
+  // Two distance transforms (in cells, between cell centres): to the nearest
+  // blocked cell, and to the nearest cell without ground.
+  constexpr double kFar = 1e20;  // squared cells: "none"
+  const auto transform = [&](auto is_target) {
+    std::vector<double> squared(n);
+    for (size_t i = 0; i < n; ++i) squared[i] = is_target(grid_.state[i]) ? 0.0 : kFar;
+    const int longest = std::max(cols, rows);
+    std::vector<double> line(static_cast<size_t>(longest)), out(static_cast<size_t>(longest)),
+        z(static_cast<size_t>(longest) + 1);
+    std::vector<int> v(static_cast<size_t>(longest));
+    line.resize(static_cast<size_t>(rows));
+    out.resize(static_cast<size_t>(rows));
+    for (int c = 0; c < cols; ++c) {
+      for (int r = 0; r < rows; ++r) line[r] = squared[grid_.Index(c, r)];
+      DistanceTransform1D(line, out, v, z);
+      for (int r = 0; r < rows; ++r) squared[grid_.Index(c, r)] = out[r];
+    }
+    line.resize(static_cast<size_t>(cols));
+    out.resize(static_cast<size_t>(cols));
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) line[c] = squared[grid_.Index(c, r)];
+      DistanceTransform1D(line, out, v, z);
+      for (int c = 0; c < cols; ++c) squared[grid_.Index(c, r)] = out[c];
+    }
+    return squared;
+  };
+  const std::vector<double> to_blocked =
+      transform([](uint8_t state) { return state != static_cast<uint8_t>(scenes::CellState::kFree); });
+  const std::vector<double> to_edge =
+      transform([](uint8_t state) { return state == static_cast<uint8_t>(scenes::CellState::kNoGround); });
+  // Clearance in metres, conservative: an obstacle may lie anywhere in its
+  // cell, up to half a diagonal from the centre.
+  clearance_.resize(n);
+  const float half_diagonal = static_cast<float>(0.5 * std::sqrt(2.0) * grid_.cell);
+  for (size_t i = 0; i < n; ++i)
+    clearance_[i] = to_blocked[i] >= 0.5 * kFar
+                        ? 1e6f
+                        : std::max(0.0f, static_cast<float>(std::sqrt(to_blocked[i])) * grid_.cell - half_diagonal);
+  // Walkable where the ground reaches a radius all round (the edge of the
+  // ground lies on a cell boundary, so the grid is exact there) and the
+  // clearance to obstacles clears the radius. In a band around the radius,
+  // Bullet decides: a capsule test at the cell centre.
+  const float radius = static_cast<float>(options_.radius_m + options_.margin_m);
+  const float band = static_cast<float>(1.5 * grid_.cell);
+  std::vector<uint8_t> walkable(n, 0);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const size_t i = grid_.Index(c, r);
+      if (grid_.state[i] != static_cast<uint8_t>(scenes::CellState::kFree)) continue;
+      if (static_cast<float>(std::sqrt(to_edge[i]) - 0.5) * grid_.cell < radius) continue;
+      const float clearance = clearance_[i];
+      if (clearance >= radius + band || !options_.verify_with_bullet) {
+        walkable[i] = clearance >= radius;
+      } else if (clearance + 2.0f * half_diagonal >= radius - band) {
+        const Eigen::Vector2f p = grid_.CellCenter(c, r);
+        ++bullet_checks_;
+        walkable[i] = world.CapsuleFree({p.x(), grid_.ground_height[i], p.y()}, radius, options_.height_m,
+                                        options_.step_height_m);
+      }
+    }
+  // Connected components (4-neighbour), with their sizes.
+  component_.assign(n, -1);
+  std::vector<size_t> stack;
+  for (size_t start = 0; start < n; ++start) {
+    if (!walkable[start] || component_[start] >= 0) continue;
+    const int id = static_cast<int>(component_cells_.size());
+    component_cells_.push_back(0);
+    cells_by_component_.emplace_back();
+    stack.push_back(start);
+    component_[start] = id;
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      ++component_cells_[static_cast<size_t>(id)];
+      walkable_cells_.push_back(i);
+      cells_by_component_[static_cast<size_t>(id)].push_back(i);
+      const int c = static_cast<int>(i % static_cast<size_t>(cols)),
+                r = static_cast<int>(i / static_cast<size_t>(cols));
+      const int neighbours[4][2] = {{c - 1, r}, {c + 1, r}, {c, r - 1}, {c, r + 1}};
+      for (const auto& nb : neighbours) {
+        if (nb[0] < 0 || nb[1] < 0 || nb[0] >= cols || nb[1] >= rows) continue;
+        const size_t j = grid_.Index(nb[0], nb[1]);
+        if (walkable[j] && component_[j] < 0) {
+          component_[j] = id;
+          stack.push_back(j);
+        }
+      }
+    }
+  }
+  if (component_cells_.empty())
+    throw InputError(
+        fmt::format("scene '{}' (seed {}): no walkable ground: no place where a person of radius {} m "
+                    "and height {} m can stand",
+                    scene.info.family, scene.info.seed, options_.radius_m + options_.margin_m, options_.height_m));
+  largest_component_ =
+      static_cast<int>(std::max_element(component_cells_.begin(), component_cells_.end()) - component_cells_.begin());
+  std::sort(walkable_cells_.begin(), walkable_cells_.end());
+  for (auto& cells : cells_by_component_) std::sort(cells.begin(), cells.end());
+}
+
+bool WalkableMap::CellOf(const Eigen::Vector2d& p, int& c, int& r) const {
+  if (!p.allFinite()) return false;
+  return grid_.CellOf(static_cast<float>(p.x()), static_cast<float>(p.y()), c, r);
+}
+
+bool WalkableMap::IsWalkable(const Eigen::Vector2d& p) const {
+  int c = 0, r = 0;
+  return CellOf(p, c, r) && component_[grid_.Index(c, r)] >= 0;
+}
+
+int WalkableMap::Component(const Eigen::Vector2d& p) const {
+  int c = 0, r = 0;
+  return CellOf(p, c, r) ? component_[grid_.Index(c, r)] : -1;
+}
+
+double WalkableMap::Clearance(const Eigen::Vector2d& p) const {
+  if (!p.allFinite()) return 0.0;
+  const double fx = (p.x() - grid_.x0) / grid_.cell - 0.5, fz = (p.y() - grid_.z0) / grid_.cell - 0.5;
+  const int c0 = static_cast<int>(std::floor(fx)), r0 = static_cast<int>(std::floor(fz));
+  if (c0 < 0 || r0 < 0 || c0 + 1 >= grid_.cols || r0 + 1 >= grid_.rows) return 0.0;
+  const double tx = fx - c0, tz = fz - r0;
+  const auto at = [&](int c, int r) { return static_cast<double>(clearance_[grid_.Index(c, r)]); };
+  return (1 - tz) * ((1 - tx) * at(c0, r0) + tx * at(c0 + 1, r0)) +
+         tz * ((1 - tx) * at(c0, r0 + 1) + tx * at(c0 + 1, r0 + 1));
+}
+
+double WalkableMap::GroundHeight(const Eigen::Vector2d& p) const {
+  int c = 0, r = 0;
+  return CellOf(p, c, r) ? grid_.ground_height[grid_.Index(c, r)] : std::numeric_limits<double>::quiet_NaN();
+}
+
+Eigen::Vector2d WalkableMap::WalkableCellCenter(size_t k) const {
+  const size_t i = walkable_cells_.at(k);
+  const Eigen::Vector2f centre = grid_.CellCenter(static_cast<int>(i % static_cast<size_t>(grid_.cols)),
+                                                  static_cast<int>(i / static_cast<size_t>(grid_.cols)));
+  return {centre.x(), centre.y()};
+}
+
+double WalkableMap::WalkableArea() const {
+  return static_cast<double>(walkable_cells_.size()) * grid_.cell * grid_.cell;
+}
+
+double WalkableMap::ComponentArea(int component) const {
+  if (component < 0 || component >= static_cast<int>(component_cells_.size())) return 0.0;
+  return static_cast<double>(component_cells_[static_cast<size_t>(component)]) * grid_.cell * grid_.cell;
+}
+
+std::optional<Eigen::Vector2d> WalkableMap::Sample(Rng& rng, int component) const {
+  if (component >= static_cast<int>(cells_by_component_.size())) return std::nullopt;
+  const std::vector<size_t>& cells =
+      component < 0 ? walkable_cells_ : cells_by_component_[static_cast<size_t>(component)];
+  if (cells.empty()) return std::nullopt;
+  const size_t i = cells[rng.UniformInt(static_cast<uint64_t>(cells.size()))];
+  const int c = static_cast<int>(i % static_cast<size_t>(grid_.cols)),
+            r = static_cast<int>(i / static_cast<size_t>(grid_.cols));
+  const Eigen::Vector2f centre = grid_.CellCenter(c, r);
+  return Eigen::Vector2d(centre.x(), centre.y());
+}
+
+std::optional<Eigen::Vector2d> WalkableMap::Nearest(const Eigen::Vector2d& p, double max_distance) const {
+  int c0 = 0, r0 = 0;
+  if (!p.allFinite()) return std::nullopt;
+  c0 = static_cast<int>(std::floor((p.x() - grid_.x0) / grid_.cell));
+  r0 = static_cast<int>(std::floor((p.y() - grid_.z0) / grid_.cell));
+  const int reach = static_cast<int>(std::ceil(max_distance / grid_.cell));
+  double best = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::Vector2d> found;
+  for (int r = std::max(0, r0 - reach); r <= std::min(grid_.rows - 1, r0 + reach); ++r)
+    for (int c = std::max(0, c0 - reach); c <= std::min(grid_.cols - 1, c0 + reach); ++c) {
+      if (component_[grid_.Index(c, r)] < 0) continue;
+      const Eigen::Vector2f centre = grid_.CellCenter(c, r);
+      const double d = (Eigen::Vector2d(centre.x(), centre.y()) - p).norm();
+      if (d <= max_distance && d < best) {
+        best = d;
+        found = Eigen::Vector2d(centre.x(), centre.y());
+      }
+    }
+  return found;
+}
+
+}  // namespace futureloc::sim

@@ -1,0 +1,6 @@
+set(SIM_TEST_DEPS futureloc::sim futureloc_test_scenes)
+futureloc_add_test(sim collision_world DEPS ${SIM_TEST_DEPS})
+futureloc_add_test(sim walkable_map DEPS ${SIM_TEST_DEPS})
+futureloc_add_test(sim planner DEPS ${SIM_TEST_DEPS})
+futureloc_add_test(sim episode DEPS ${SIM_TEST_DEPS})
+futureloc_add_test(sim episode_io DEPS ${SIM_TEST_DEPS})
