@@ -5,6 +5,7 @@ add_executable(futureloc
   main.cc
   render_command.cc
   scene_commands.cc
+  predictor_commands.cc
   simulate_command.cc
   version_command.cc)
 target_include_directories(futureloc PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,8 @@
 #include "app/cli.h"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -46,6 +48,28 @@ void AddLoadFlags(CLI::App* command, LoadFlags& flags) {
                       "default: detect large near-horizontal surfaces at the lowest level");
   command->add_flag("--indoor", flags.indoor, "treat an external mesh as an indoor scene");
   command->add_flag("--outdoor", flags.outdoor, "treat an external mesh as an outdoor scene");
+}
+
+std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option) {
+  std::vector<double> values;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    try {
+      size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw UsageError(fmt::format("{}: '{}' is not a number", option, item));
+    }
+    start = end + 1;
+  }
+  if (values.size() != count)
+    throw UsageError(fmt::format("{} takes {} comma-separated numbers, not '{}'", option, count, text));
+  for (double v : values)
+    if (!std::isfinite(v)) throw UsageError(fmt::format("{}: '{}' is not finite", option, text));
+  return values;
 }
 
 void RequireExtension(const std::filesystem::path& path, const std::string& extensions, const std::string& what) {

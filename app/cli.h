@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "scenes/scene_io.h"
 
@@ -21,6 +22,7 @@ void RegisterDemoCommand(CLI::App& app, Action& action);
 void RegisterVersionCommand(CLI::App& app, Action& action);
 void RegisterRenderCommand(CLI::App& app, Action& action);
 void RegisterSimulateCommand(CLI::App& app, Action& action);
+void RegisterPredictorCommands(CLI::App& app, Action& action);  // stereo, egospace, train, predict
 
 // --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
 struct LoadFlags {
@@ -35,6 +37,10 @@ void AddLoadFlags(CLI::App* command, LoadFlags& flags);
 
 // Accepts a decimal integer in [0, 2^64): seeds, where 0 is a seed like any other.
 extern const CLI::Validator kSeed;
+
+// "1.5,2,3" -> {1.5, 2, 3}; throws UsageError naming `option` unless there
+// are exactly `count` finite numbers.
+std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option);
 
 // Throws UsageError unless `path` ends in one of `extensions` (".glb,.obj").
 void RequireExtension(const std::filesystem::path& path, const std::string& extensions, const std::string& what);

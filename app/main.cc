@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   app::RegisterSceneCommands(app, action);
   app::RegisterRenderCommand(app, action);
   app::RegisterSimulateCommand(app, action);
+  app::RegisterPredictorCommands(app, action);
   app::RegisterVersionCommand(app, action);
   try {
     app.parse(argc, argv);

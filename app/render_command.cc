@@ -40,29 +40,9 @@ struct RenderFlags {
   LoadFlags load;
 };
 
-std::vector<double> ParseNumbers(const std::string& text, size_t count, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    try {
-      size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw UsageError(fmt::format("{}: '{}' is not a number", option, item));
-    }
-  }
-  if (values.size() != count)
-    throw UsageError(fmt::format("{} takes {} comma-separated numbers, not '{}'", option, count, text));
-  for (double v : values)
-    if (!std::isfinite(v)) throw UsageError(fmt::format("{}: '{}' is not finite", option, text));
-  return values;
-}
-
 void RunRender(const RenderFlags& flags) {
   namespace fs = std::filesystem;
-  const std::vector<double> at = ParseNumbers(flags.at, 2, "--at");
+  const std::vector<double> at = ParseNumberList(flags.at, 2, "--at");
   for (double v : {flags.yaw_deg, flags.pitch_deg, flags.roll_deg, flags.eye_height})
     if (!std::isfinite(v)) throw UsageError("--yaw, --pitch, --roll and --height must be finite numbers");
   if (flags.eye_height <= 0.0 || flags.eye_height > 100.0) throw UsageError("--height must lie in (0, 100] m");
@@ -113,7 +93,7 @@ void RunRender(const RenderFlags& flags) {
                 Eigen::Vector3d(at[0], ground + flags.eye_height, at[1]));
   std::vector<render::PersonInstance> people;
   for (size_t i = 0; i < flags.people.size(); ++i) {
-    const std::vector<double> p = ParseNumbers(flags.people[i], 3, "--person");
+    const std::vector<double> p = ParseNumberList(flags.people[i], 3, "--person");
     render::PersonInstance person;
     float g = 0.0f;
     if (grid.CellOf(static_cast<float>(p[0]), static_cast<float>(p[1]), c, r) &&

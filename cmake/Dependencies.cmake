@@ -18,6 +18,11 @@ target_include_directories(futureloc::opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_D
 
 find_package(PNG REQUIRED)
 
+# OpenEXR 3.1: float depth images from other people's cameras.
+find_package(OpenEXR 3 REQUIRED CONFIG)
+add_library(futureloc::openexr INTERFACE IMPORTED)
+target_link_libraries(futureloc::openexr INTERFACE OpenEXR::OpenEXR)
+
 # assimp 5.2: mesh import and export.
 find_package(assimp REQUIRED)
 if(TARGET assimp::assimp)

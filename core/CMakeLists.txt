@@ -3,6 +3,7 @@ futureloc_add_library(core
   SOURCES
     camera.cc
     camera_io.cc
+    array_file.cc
     color_map.cc
     error.cc
     file_io.cc

@@ -2,5 +2,6 @@
 futureloc_add_library(eval
   SOURCES
     module_info.cc
+    training_set.cc
   PUBLIC_DEPS futureloc::core futureloc::scenes futureloc::predictor futureloc::render futureloc::sim
   PRIVATE_DEPS futureloc::assimp)

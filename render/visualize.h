@@ -4,17 +4,15 @@
 
 #include <cstdint>
 
+#include "core/color_map.h"
 #include "core/image.h"
 
 namespace futureloc::render {
 
-// Depth as 16-bit millimetres: 0 where there is no surface and where the
-// depth exceeds 65.535 m (which 16 bits cannot hold); the .npy keeps those.
-Image<uint16_t> DepthToMillimetres(const DepthImage& depth);
-
-// Depth through a perceptual colour map (near is warm), black where invalid.
-// max_depth_m <= 0 picks the 98th percentile of valid depths.
-Image<uint8_t> ColorizeDepth(const DepthImage& depth, float max_depth_m = 0.0f);
+// Depth pictures and the millimetre convention live in core/color_map.h,
+// since predictor/ draws them too.
+using futureloc::ColorizeDepth;
+using futureloc::DepthToMillimetres;
 
 // Labels in colour: hue by part label, shade by instance; black for nothing.
 Image<uint8_t> ColorizeLabels(const LabelImage& labels);

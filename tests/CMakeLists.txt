@@ -9,7 +9,18 @@ target_link_libraries(futureloc_test_utility PUBLIC futureloc::core GTest::gtest
 add_library(futureloc_test_scenes STATIC test_utility/synthetic_scenes.cc)
 target_link_libraries(futureloc_test_scenes PUBLIC futureloc::scenes)
 
+# Ray-cast box worlds with known answers (for predictor tests and benchmarks;
+# core only, since predictor/ must not depend on scenes/ or render/).
+add_library(futureloc_test_boxes STATIC test_utility/box_world.cc)
+target_include_directories(futureloc_test_boxes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(futureloc_test_boxes PUBLIC futureloc::core)
+
+# Synthetic training frames and sets on box worlds (predictor tests, app tests, benchmarks).
+add_library(futureloc_test_training STATIC test_utility/training_sets.cc)
+target_link_libraries(futureloc_test_training PUBLIC futureloc_test_boxes futureloc::predictor)
+
 add_subdirectory(core)
+add_subdirectory(predictor)
 add_subdirectory(scenes)
 add_subdirectory(render)
 add_subdirectory(sim)

@@ -1,0 +1,219 @@
+#include "predictor/depth_input.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+
+#include "core/camera_io.h"
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "core/log.h"
+#include "core/npy.h"
+
+namespace futureloc::predictor {
+namespace {
+
+constexpr size_t kMaxDepthFileBytes = size_t{2} << 30;
+
+std::string Lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text;
+}
+
+// Raw values (before scale) of an OpenEXR file's depth channel.
+Image<float> ReadExr(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  // OpenEXR reads the file itself; make sure it is a readable regular file first.
+  const std::string magic = ReadFileBytes(path, kMaxDepthFileBytes).substr(0, 4);
+  if (magic != std::string("\x76\x2f\x31\x01", 4)) throw InputError(source, "not an OpenEXR file (wrong magic bytes)");
+  try {
+    Imf::InputFile file(source.c_str());
+    const Imath::Box2i window = file.header().dataWindow();
+    const int64_t width = int64_t{window.max.x} - window.min.x + 1, height = int64_t{window.max.y} - window.min.y + 1;
+    if (width <= 0 || height <= 0 || width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels)
+      throw InputError(source, fmt::format("the data window {}x{} is empty or too large", width, height));
+    const Imf::ChannelList& channels = file.header().channels();
+    const char* chosen = nullptr;
+    for (const char* name : {"Z", "depth", "Y", "R"})
+      if (channels.findChannel(name)) {
+        chosen = name;
+        break;
+      }
+    if (!chosen) throw InputError(source, "no Z, depth, Y or R channel");
+    Image<float> raw(static_cast<int>(width), static_cast<int>(height), 1, 0.0f);
+    Imf::FrameBuffer frame_buffer;
+    char* base = reinterpret_cast<char*>(raw.data()) -
+                 (static_cast<ptrdiff_t>(window.min.x) + static_cast<ptrdiff_t>(window.min.y) * width) *
+                     static_cast<ptrdiff_t>(sizeof(float));
+    frame_buffer.insert(chosen, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * static_cast<size_t>(width)));
+    file.setFrameBuffer(frame_buffer);
+    file.readPixels(window.min.y, window.max.y);
+    return raw;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(source, fmt::format("OpenEXR cannot read it: {}", e.what()));
+  }
+}
+
+}  // namespace
+
+void RequireValidDepth(const DepthImage& depth, const std::string& source) {
+  for (float v : depth.values())
+    if (std::isfinite(v) && v > 0.0f) return;
+  throw InputError(source, "no pixel holds a valid depth (all zero, negative, NaN or infinite)");
+}
+
+DepthImage LoadDepth(const std::filesystem::path& path, const PinholeCamera& camera, const DepthInputOptions& o) {
+  const std::string source = path.string();
+  camera.Check();
+  if (o.scale && (!std::isfinite(*o.scale) || *o.scale <= 0.0))
+    throw InputError(source, fmt::format("depth scale {} must be positive", *o.scale));
+  if (o.disparity && (!o.baseline || !std::isfinite(*o.baseline) || *o.baseline <= 0.0))
+    throw InputError(source, "disparity input needs a positive baseline (--baseline, metres)");
+  const std::string extension = Lower(path.extension().string());
+  Image<float> raw;
+  double default_scale = 1.0;
+  if (extension == ".png") {
+    const std::string bytes = ReadFileBytes(path, kMaxDepthFileBytes);
+    const PngHeader header = ReadPngHeader(bytes, source);
+    if (header.channels != 1)
+      throw InputError(source, fmt::format("a depth PNG must have one channel; this one has {} (a colour picture of "
+                                           "depth?)", header.channels));
+    if (header.bit_depth == 16) {
+      const Image<uint16_t> values = DecodePngGray16(bytes, source);
+      raw = Image<float>(values.width(), values.height(), 1, 0.0f);
+      std::transform(values.values().begin(), values.values().end(), raw.values().begin(),
+                     [](uint16_t v) { return static_cast<float>(v); });
+      default_scale = 0.001;
+    } else {
+      if (!o.scale)
+        throw InputError(source, "an 8-bit depth PNG is most likely a picture of depth, not a measurement; give "
+                                 "--depth-scale (metres per unit) if it really holds depth");
+      const Image<uint8_t> values = DecodePngGray8(bytes, source);
+      raw = Image<float>(values.width(), values.height(), 1, 0.0f);
+      std::transform(values.values().begin(), values.values().end(), raw.values().begin(),
+                     [](uint8_t v) { return static_cast<float>(v); });
+    }
+  } else if (extension == ".npy") {
+    const NpyArray array = ReadNpy(path, kMaxDepthFileBytes);
+    if (array.shape.size() == 3 && array.shape[2] != 1)
+      throw InputError(source, fmt::format("a depth array must be (height, width); this one has {} channels",
+                                           array.shape[2]));
+    if (array.shape.size() != 2 && array.shape.size() != 3)
+      throw InputError(source, fmt::format("a depth array must be (height, width), not {}-dimensional", array.shape.size()));
+    if (array.dtype == "<u2") {
+      const size_t h = array.shape[0], w = array.shape[1];
+      if (w == 0 || h == 0 || w > kMaxImageSideForNpy || h > kMaxImageSideForNpy)
+        throw InputError(source, "empty or too large");
+      raw = Image<float>(static_cast<int>(w), static_cast<int>(h), 1, 0.0f);
+      for (size_t i = 0; i < w * h; ++i) {
+        uint16_t v;
+        std::memcpy(&v, array.data.data() + 2 * i, 2);
+        raw.data()[i] = v;
+      }
+      default_scale = 0.001;
+    } else {
+      NpyArray two_d = array;
+      two_d.shape.resize(2);
+      raw = NpyToFloatImage(two_d, source);
+    }
+  } else if (extension == ".exr") {
+    raw = ReadExr(path);
+  } else {
+    throw InputError(source, fmt::format("unknown depth format '{}' (expected .png, .npy or .exr)", extension));
+  }
+  if (raw.width() != camera.width || raw.height() != camera.height)
+    throw InputError(source, fmt::format("the depth image is {}x{} but the intrinsics are for {}x{}", raw.width(),
+                                         raw.height(), camera.width, camera.height));
+  const double scale = o.scale.value_or(default_scale);
+  DepthImage depth(raw.width(), raw.height(), 1, 0.0f);
+  const double fb = o.disparity ? camera.fx * *o.baseline : 0.0;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    const double value = static_cast<double>(raw.data()[i]) * scale;
+    double z = o.disparity ? (value > 0.0 ? fb / value : 0.0) : value;
+    if (!std::isfinite(z) || z <= 0.0 || z > o.max_depth) z = 0.0;
+    depth.data()[i] = static_cast<float>(z);
+  }
+  RequireValidDepth(depth, source);
+  return depth;
+}
+
+PinholeCamera LoadIntrinsics(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const std::string extension = Lower(path.extension().string());
+  const std::string bytes = ReadFileBytes(path, size_t{16} << 20);
+  if (extension == ".json") {
+    const nlohmann::json json = nlohmann::json::parse(bytes, nullptr, false);
+    if (json.is_discarded()) throw InputError(source, "not valid JSON");
+    return IntrinsicsFromJson(json, source);
+  }
+  if (extension != ".yaml" && extension != ".yml" && extension != ".xml")
+    throw InputError(source, fmt::format("unknown intrinsics format '{}' (expected .json, .yaml, .yml or .xml)", extension));
+  PinholeCamera camera;
+  try {
+    cv::FileStorage storage(bytes, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    if (!storage.isOpened()) throw InputError(source, "OpenCV cannot parse it as a calibration file");
+    cv::Mat k;
+    for (const char* key : {"camera_matrix", "cameraMatrix", "K", "M1", "K1"}) {
+      const cv::FileNode node = storage[key];
+      if (!node.empty() && node.isMap()) {
+        node >> k;
+        break;
+      }
+    }
+    if (k.empty()) throw InputError(source, "no camera_matrix (or cameraMatrix, K) matrix");
+    if (k.rows != 3 || k.cols != 3) throw InputError(source, fmt::format("the camera matrix is {}x{}, not 3x3", k.rows, k.cols));
+    k.convertTo(k, CV_64F);
+    camera.fx = k.at<double>(0, 0);
+    camera.fy = k.at<double>(1, 1);
+    camera.cx = k.at<double>(0, 2);
+    camera.cy = k.at<double>(1, 2);
+    if (std::abs(k.at<double>(0, 1)) > 1e-9 * std::abs(camera.fx) || k.at<double>(1, 0) != 0.0 ||
+        k.at<double>(2, 0) != 0.0 || k.at<double>(2, 1) != 0.0 || k.at<double>(2, 2) != 1.0)
+      throw InputError(source, "the camera matrix has skew or is not of the form [fx 0 cx; 0 fy cy; 0 0 1]");
+    int width = 0, height = 0;
+    if (!storage["image_width"].empty() && !storage["image_height"].empty()) {
+      storage["image_width"] >> width;
+      storage["image_height"] >> height;
+    } else {
+      for (const char* key : {"imageSize", "image_size"}) {
+        const cv::FileNode node = storage[key];
+        if (node.isSeq() && node.size() == 2) {
+          width = static_cast<int>(node[0]);
+          height = static_cast<int>(node[1]);
+          break;
+        }
+      }
+    }
+    if (width <= 0 || height <= 0)
+      throw InputError(source, "no image size (image_width and image_height, or imageSize [w, h])");
+    camera.width = width;
+    camera.height = height;
+    for (const char* key : {"distortion_coefficients", "distCoeffs", "D", "D1"}) {
+      const cv::FileNode node = storage[key];
+      if (node.empty() || !node.isMap()) continue;
+      cv::Mat d;
+      node >> d;
+      if (!d.empty() && cv::norm(d) > 1e-9)
+        LogWarning("{}: nonzero distortion coefficients: futureloc assumes undistorted, rectified images", source);
+      break;
+    }
+  } catch (const cv::Exception& e) {
+    throw InputError(source, fmt::format("OpenCV cannot parse it: {}", e.msg));
+  }
+  camera.Check(source);
+  return camera;
+}
+
+}  // namespace futureloc::predictor

@@ -1,0 +1,208 @@
+// futureloc stereo, egospace, train and predict as a user runs them, on
+// synthetic depth and stereo with known answers, and on bad input.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/camera_io.h"
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "core/npy.h"
+#include "tests/test_utility/test_utility.h"
+#include "tests/test_utility/training_sets.h"
+
+namespace futureloc {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunFutureloc;
+
+const PinholeCamera kCamera = PinholeCamera::FromHorizontalFov(640, 480, 90.0);
+
+struct Files {
+  fs::path dir, intrinsics, depth_png, left, right, truth;
+  testing::SyntheticFrame frame;
+};
+
+Files MakeInputs() {
+  Files f;
+  f.dir = testing::ScratchDir();
+  f.frame = testing::RandomFrame(777, kCamera, predictor::TrajectoryOptions());
+  f.intrinsics = f.dir / "cam.json";
+  testing::WriteTextFile(f.intrinsics, IntrinsicsToJson(kCamera).dump());
+  const DepthImage depth = f.frame.world.RenderDepth(kCamera, f.frame.world_from_camera);
+  Image<uint16_t> mm(depth.width(), depth.height(), 1, 0);
+  for (size_t i = 0; i < depth.size(); ++i) mm.data()[i] = static_cast<uint16_t>(std::min(65535.0f, std::round(depth.data()[i] * 1000.0f)));
+  f.depth_png = f.dir / "depth.png";
+  WritePng(f.depth_png, mm);
+  Rigid3 world_from_right = f.frame.world_from_camera;
+  world_from_right.translation() += f.frame.world_from_camera.linear() * Eigen::Vector3d(0.1, 0, 0);
+  f.left = f.dir / "left.png";
+  f.right = f.dir / "right.png";
+  WritePng(f.left, f.frame.world.RenderTexture(kCamera, f.frame.world_from_camera));
+  WritePng(f.right, f.frame.world.RenderTexture(kCamera, world_from_right));
+  nlohmann::json future = nlohmann::json::array();
+  for (const Eigen::Vector3d& p : f.frame.future_world) {
+    const Eigen::Vector3d c = f.frame.world_from_camera.inverse() * p;
+    future.push_back({c.x(), c.y(), c.z()});
+  }
+  f.truth = f.dir / "truth.json";
+  testing::WriteTextFile(f.truth, nlohmann::json({{"future_camera", future}}).dump());
+  return f;
+}
+
+// One model for the file: a training directory of 300 synthetic frames.
+const fs::path& TrainedModel() {
+  static const fs::path model = [] {
+    const fs::path dir = fs::temp_directory_path() / ("futureloc_predictor_commands_" + std::to_string(::getpid()));
+    std::vector<testing::SyntheticFrame> frames;
+    const PinholeCamera small = PinholeCamera::FromHorizontalFov(160, 120, 90.0);
+    for (uint64_t s = 0; s < 300; ++s) frames.push_back(testing::RandomFrame(s, small, predictor::TrajectoryOptions()));
+    testing::WriteTrainingDirectory(dir / "train", frames, 2.0);
+    const auto result = RunFutureloc({"train", "--corpus", (dir / "train").string(), "-o", (dir / "model.flm").string()});
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    const auto summary = nlohmann::json::parse(result.out);
+    EXPECT_GE(summary["samples"].get<int>(), 290);  // a frame may have too little ground in view for a plane
+    EXPECT_GE(summary["components"].get<int>(), 2);
+    EXPECT_LE(summary["components"].get<int>(), 8);
+    EXPECT_GE(summary["explained_variance"].get<double>(), 0.99);
+    return dir / "model.flm";
+  }();
+  return model;
+}
+
+TEST(PredictorCommands, PredictWritesTrajectoriesPsiAndPictures) {
+  const Files f = MakeInputs();
+  const fs::path out = f.dir / "prediction";
+  const auto result = RunFutureloc({"predict", "--model", TrainedModel().string(), "--depth", f.depth_png.string(),
+                                    "--intrinsics", f.intrinsics.string(), "--truth", f.truth.string(), "-k", "40",
+                                    "-o", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto summary = nlohmann::json::parse(result.out);
+  EXPECT_EQ(summary["trajectories"], 40);
+  const auto prediction = nlohmann::json::parse(testing::ReadTextFile(out / "prediction.json"));
+  EXPECT_EQ(prediction["ground_plane"]["status"], "found");
+  EXPECT_NEAR(prediction["ground_plane"]["eye_height_m"].get<double>(), f.frame.true_frame.eye_height, 0.02);
+  ASSERT_EQ(prediction["trajectories"].size(), 40u);
+  for (const auto& t : prediction["trajectories"]) {
+    EXPECT_LE(t["cost"].get<double>(), t["initial_cost"].get<double>());
+    EXPECT_EQ(t["ego_xz"].size(), 30u);
+    EXPECT_EQ(t["camera_xyz"].size(), 30u);
+  }
+  const NpyArray psi = ReadNpy(out / "psi.npy");
+  EXPECT_EQ(psi.dtype, "<f4");
+  EXPECT_EQ(psi.shape, (std::vector<size_t>{100, 100}));
+  for (const char* picture : {"egospace_trajectories.png", "trajectories_on_image.png", "psi_on_image.png", "egospace.png"}) {
+    const ImageRgb8 image = ReadPngRgb8(out / picture);
+    EXPECT_NE(std::adjacent_find(image.values().begin(), image.values().end(), std::not_equal_to<>()),
+              image.values().end()) << picture << " is uniform";
+  }
+  // From a stereo pair, with either matcher.
+  for (const char* matcher : {"sgbm", "dp"}) {
+    const auto stereo = RunFutureloc({"predict", "--model", TrainedModel().string(), "--left", f.left.string(),
+                                      "--right", f.right.string(), "--baseline", "0.1", "--matcher", matcher,
+                                      "--intrinsics", f.intrinsics.string(), "-o", (f.dir / matcher).string()});
+    ASSERT_EQ(stereo.exit_code, 0) << matcher << ": " << stereo.err;
+    const auto j = nlohmann::json::parse(stereo.out);
+    EXPECT_NEAR(j["eye_height_m"].get<double>(), f.frame.true_frame.eye_height, 0.06) << matcher;
+  }
+}
+
+TEST(PredictorCommands, EgoSpaceAndStereoStandAlone) {
+  const Files f = MakeInputs();
+  const auto ego = RunFutureloc({"egospace", "--depth", f.depth_png.string(), "--intrinsics", f.intrinsics.string(),
+                                 "-o", (f.dir / "ego").string()});
+  ASSERT_EQ(ego.exit_code, 0) << ego.err;
+  const auto plane = nlohmann::json::parse(ego.out);
+  EXPECT_NEAR(plane["eye_height_m"].get<double>(), f.frame.true_frame.eye_height, 0.02);
+  EXPECT_NEAR(plane["camera_pitch_deg"].get<double>(), f.frame.true_frame.pitch * 180 / M_PI, 0.5);
+  const NpyArray map = ReadNpy(f.dir / "ego" / "egospace.npy");
+  EXPECT_EQ(map.shape, (std::vector<size_t>{32, 32}));
+
+  const auto stereo = RunFutureloc({"stereo", "--left", f.left.string(), "--right", f.right.string(), "--baseline", "0.1",
+                                    "--intrinsics", f.intrinsics.string(), "-o", (f.dir / "stereo").string()});
+  ASSERT_EQ(stereo.exit_code, 0) << stereo.err;
+  EXPECT_GT(nlohmann::json::parse(stereo.out)["valid_fraction"].get<double>(), 0.5);
+  const Image<float> depth = NpyToFloatImage(ReadNpy(f.dir / "stereo" / "depth.npy"), "depth.npy");
+  const DepthImage truth = f.frame.world.RenderDepth(kCamera, f.frame.world_from_camera);
+  // Within half a pixel of disparity (fx B / z) of the truth.
+  const double fb = kCamera.fx * 0.1;
+  int close = 0, valid = 0;
+  for (size_t i = 0; i < depth.size(); ++i)
+    if (depth.data()[i] > 0 && truth.data()[i] > 0) {
+      ++valid;
+      close += std::abs(fb / depth.data()[i] - fb / truth.data()[i]) < 0.5;
+    }
+  EXPECT_GT(close, 0.95 * valid);
+  // Disparity only, without the rig.
+  const auto disparity = RunFutureloc({"stereo", "--left", f.left.string(), "--right", f.right.string(), "--matcher", "dp",
+                                       "-o", (f.dir / "disparity").string()});
+  ASSERT_EQ(disparity.exit_code, 0) << disparity.err;
+  EXPECT_TRUE(fs::exists(f.dir / "disparity" / "disparity.npy"));
+  EXPECT_FALSE(fs::exists(f.dir / "disparity" / "depth.npy"));
+}
+
+void ExpectCleanFailure(const std::vector<std::string>& args, int code, const std::string& needle,
+                        const fs::path& must_not_exist) {
+  const auto result = RunFutureloc(args);
+  EXPECT_FALSE(result.signaled) << args[0] << " died with a signal";
+  EXPECT_EQ(result.exit_code, code) << args[0] << ": " << result.err;
+  const auto lines = testing::Lines(result.err);
+  ASSERT_EQ(lines.size(), 1u) << result.err;
+  EXPECT_NE(lines[0].find(needle), std::string::npos) << lines[0];
+  EXPECT_TRUE(result.out.empty()) << result.out;
+  if (!must_not_exist.empty()) EXPECT_FALSE(fs::exists(must_not_exist)) << must_not_exist;
+}
+
+TEST(PredictorCommands, BadInputIsOneClearLine) {
+  const Files f = MakeInputs();
+  const fs::path out = f.dir / "out";
+  const std::string model = TrainedModel().string(), cam = f.intrinsics.string();
+  // A damaged model.
+  std::string bytes = ReadFileBytes(model, size_t{1} << 30);
+  bytes[bytes.size() / 2] ^= 1;
+  AtomicWriteFile(f.dir / "damaged.flm", bytes);
+  ExpectCleanFailure({"predict", "--model", (f.dir / "damaged.flm").string(), "--depth", f.depth_png.string(),
+                      "--intrinsics", cam, "-o", out.string()}, 1, "damaged.flm", out);
+  // 8-bit depth without a scale.
+  WritePng(f.dir / "depth8.png", Image<uint8_t>(640, 480, 1, 40));
+  ExpectCleanFailure({"predict", "--model", model, "--depth", (f.dir / "depth8.png").string(), "--intrinsics", cam, "-o",
+                      out.string()}, 1, "picture of depth", out);
+  // Depth and intrinsics that disagree.
+  WritePng(f.dir / "small.png", Image<uint16_t>(320, 240, 1, 1500));
+  ExpectCleanFailure({"egospace", "--depth", (f.dir / "small.png").string(), "--intrinsics", cam, "-o", out.string()}, 1,
+                     "320x240", out);
+  // All-zero depth.
+  WritePng(f.dir / "zero.png", Image<uint16_t>(640, 480, 1, 0));
+  ExpectCleanFailure({"egospace", "--depth", (f.dir / "zero.png").string(), "--intrinsics", cam, "-o", out.string()}, 1,
+                     "valid depth", out);
+  // A wall filling the view: no ground plane.
+  WritePng(f.dir / "wall.png", Image<uint16_t>(640, 480, 1, 2000));
+  ExpectCleanFailure({"predict", "--model", model, "--depth", (f.dir / "wall.png").string(), "--intrinsics", cam, "-o",
+                      out.string()}, 1, "no ground plane", out);
+  // Impossible intrinsics, missing intrinsics.
+  testing::WriteTextFile(f.dir / "bad_cam.json", R"({"width": 640, "height": 480, "fx": 0, "fy": 1, "cx": 1, "cy": 1})");
+  ExpectCleanFailure({"egospace", "--depth", f.depth_png.string(), "--intrinsics", (f.dir / "bad_cam.json").string(),
+                      "-o", out.string()}, 1, "bad_cam.json", out);
+  ExpectCleanFailure({"egospace", "--depth", f.depth_png.string(), "-o", out.string()}, 2, "--intrinsics", out);
+  // A stereo pair of different sizes.
+  WritePng(f.dir / "right_small.png", Image<uint8_t>(320, 240, 3, 9));
+  ExpectCleanFailure({"stereo", "--left", f.left.string(), "--right", (f.dir / "right_small.png").string(), "-o",
+                      out.string()}, 1, "differs in size", out);
+  // A training directory without records, and one with a broken record.
+  fs::create_directories(f.dir / "empty_corpus");
+  ExpectCleanFailure({"train", "--corpus", (f.dir / "empty_corpus").string(), "-o", (f.dir / "m.flm").string()}, 1,
+                     "manifest.jsonl", f.dir / "m.flm");
+  fs::create_directories(f.dir / "broken_corpus");
+  testing::WriteTextFile(f.dir / "broken_corpus" / "manifest.jsonl", "{\"frame\": 0, \"depth\": \"d.png\"}\n");
+  ExpectCleanFailure({"train", "--corpus", (f.dir / "broken_corpus").string(), "-o", (f.dir / "m.flm").string()}, 1,
+                     "manifest.jsonl:1", f.dir / "m.flm");
+  // Bad usage.
+  ExpectCleanFailure({"predict", "--model", model, "--depth", f.depth_png.string(), "--intrinsics", cam, "-k", "0", "-o",
+                      out.string()}, 2, "k", out);
+  ExpectCleanFailure({"stereo", "--left", f.left.string(), "--right", f.right.string(), "--matcher", "bm", "-o",
+                      out.string()}, 2, "--matcher", out);
+}
+
+}  // namespace
+}  // namespace futureloc

@@ -1,0 +1,158 @@
+#include "predictor/depth_input.h"
+
+#include <gtest/gtest.h>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "core/npy.h"
+#include "tests/test_utility/test_utility.h"
+
+namespace futureloc::predictor {
+namespace {
+
+const PinholeCamera kCamera = PinholeCamera::FromHorizontalFov(8, 6, 90.0);
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DepthInput, SixteenBitPngIsMillimetresByDefault) {
+  const auto dir = testing::ScratchDir();
+  Image<uint16_t> mm(8, 6, 1, 1500);
+  mm.at(2, 3) = 0;
+  WritePng(dir / "d.png", mm);
+  const DepthImage depth = LoadDepth(dir / "d.png", kCamera, {});
+  EXPECT_FLOAT_EQ(depth.at(0, 0), 1.5f);
+  EXPECT_EQ(depth.at(2, 3), 0.0f);
+  DepthInputOptions tum;
+  tum.scale = 1.0 / 5000.0;  // TUM RGB-D
+  EXPECT_FLOAT_EQ(LoadDepth(dir / "d.png", kCamera, tum).at(0, 0), 0.3f);
+}
+
+TEST(DepthInput, EightBitNeedsAnExplicitScale) {
+  const auto dir = testing::ScratchDir();
+  WritePng(dir / "d8.png", Image<uint8_t>(8, 6, 1, 100));
+  const std::string message = ErrorOf([&] { LoadDepth(dir / "d8.png", kCamera, {}); });
+  EXPECT_NE(message.find("d8.png"), std::string::npos);
+  EXPECT_NE(message.find("picture of depth"), std::string::npos);
+  DepthInputOptions options;
+  options.scale = 0.05;
+  EXPECT_FLOAT_EQ(LoadDepth(dir / "d8.png", kCamera, options).at(1, 1), 5.0f);
+  WritePng(dir / "rgb.png", Image<uint8_t>(8, 6, 3, 100));
+  EXPECT_NE(ErrorOf([&] { LoadDepth(dir / "rgb.png", kCamera, options); }).find("one channel"), std::string::npos);
+}
+
+TEST(DepthInput, NpyFloatAndDisparity) {
+  const auto dir = testing::ScratchDir();
+  Image<float> metres(8, 6, 1, 2.0f);
+  metres.at(0, 0) = NAN;
+  metres.at(1, 0) = -1.0f;
+  WriteNpy(dir / "d.npy", metres);
+  const DepthImage depth = LoadDepth(dir / "d.npy", kCamera, {});
+  EXPECT_EQ(depth.at(0, 0), 0.0f);
+  EXPECT_EQ(depth.at(1, 0), 0.0f);
+  EXPECT_FLOAT_EQ(depth.at(2, 0), 2.0f);
+  // Disparity 2 px with fx = 4 and B = 0.1: depth 0.2 m.
+  DepthInputOptions disparity;
+  disparity.disparity = true;
+  EXPECT_NE(ErrorOf([&] { LoadDepth(dir / "d.npy", kCamera, disparity); }).find("baseline"), std::string::npos);
+  disparity.baseline = 0.1;
+  EXPECT_FLOAT_EQ(LoadDepth(dir / "d.npy", kCamera, disparity).at(3, 3), static_cast<float>(kCamera.fx * 0.1 / 2.0));
+}
+
+TEST(DepthInput, OpenExrDepthChannel) {
+  const auto dir = testing::ScratchDir();
+  std::vector<float> values(48, 3.25f);
+  {
+    Imf::Header header(8, 6);
+    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    Imf::OutputFile file((dir / "d.exr").c_str(), header);
+    Imf::FrameBuffer frame_buffer;
+    frame_buffer.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(values.data()), sizeof(float), 8 * sizeof(float)));
+    file.setFrameBuffer(frame_buffer);
+    file.writePixels(6);
+  }
+  EXPECT_FLOAT_EQ(LoadDepth(dir / "d.exr", kCamera, {}).at(7, 5), 3.25f);
+  testing::WriteTextFile(dir / "bad.exr", "not an exr");
+  EXPECT_NE(ErrorOf([&] { LoadDepth(dir / "bad.exr", kCamera, {}); }).find("OpenEXR"), std::string::npos);
+  const std::string truncated = testing::ReadTextFile(dir / "d.exr").substr(0, 200);
+  testing::WriteTextFile(dir / "truncated.exr", truncated);
+  EXPECT_NE(ErrorOf([&] { LoadDepth(dir / "truncated.exr", kCamera, {}); }).find("truncated.exr"), std::string::npos);
+}
+
+TEST(DepthInput, SizeMismatchAndEmptyDepthAreClearErrors) {
+  const auto dir = testing::ScratchDir();
+  WritePng(dir / "big.png", Image<uint16_t>(16, 12, 1, 1000));
+  const std::string size = ErrorOf([&] { LoadDepth(dir / "big.png", kCamera, {}); });
+  EXPECT_NE(size.find("16x12"), std::string::npos);
+  EXPECT_NE(size.find("8x6"), std::string::npos);
+  WritePng(dir / "zero.png", Image<uint16_t>(8, 6, 1, 0));
+  EXPECT_NE(ErrorOf([&] { LoadDepth(dir / "zero.png", kCamera, {}); }).find("no pixel holds a valid depth"),
+            std::string::npos);
+  WriteNpy(dir / "nan.npy", Image<float>(8, 6, 1, NAN));
+  EXPECT_NE(ErrorOf([&] { LoadDepth(dir / "nan.npy", kCamera, {}); }).find("valid depth"), std::string::npos);
+  testing::WriteTextFile(dir / "d.tiff", "x");
+  EXPECT_NE(ErrorOf([&] { LoadDepth(dir / "d.tiff", kCamera, {}); }).find("unknown depth format"), std::string::npos);
+}
+
+TEST(Intrinsics, JsonAndOpenCvYaml) {
+  const auto dir = testing::ScratchDir();
+  testing::WriteTextFile(dir / "cam.json", R"({"width": 640, "height": 480, "fx": 500, "fy": 501, "cx": 320, "cy": 240})");
+  const PinholeCamera json = LoadIntrinsics(dir / "cam.json");
+  EXPECT_EQ(json.fy, 501);
+  // The layout OpenCV's calibration sample writes.
+  testing::WriteTextFile(dir / "calib.yaml", R"(%YAML:1.0
+---
+image_width: 1280
+image_height: 960
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 900.5, 0., 640.2, 0., 901.0, 480.7, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ 0., 0., 0., 0., 0. ]
+)");
+  const PinholeCamera yaml = LoadIntrinsics(dir / "calib.yaml");
+  EXPECT_EQ(yaml.width, 1280);
+  EXPECT_EQ(yaml.height, 960);
+  EXPECT_DOUBLE_EQ(yaml.fx, 900.5);
+  EXPECT_DOUBLE_EQ(yaml.cy, 480.7);
+}
+
+TEST(Intrinsics, BadFilesNameTheProblem) {
+  const auto dir = testing::ScratchDir();
+  testing::WriteTextFile(dir / "neg.json", R"({"width": 640, "height": 480, "fx": -5, "fy": 500, "cx": 320, "cy": 240})");
+  EXPECT_NE(ErrorOf([&] { LoadIntrinsics(dir / "neg.json"); }).find("neg.json"), std::string::npos);
+  testing::WriteTextFile(dir / "broken.yaml", "%YAML:1.0\n---\ncamera_matrix: [ unclosed\n");
+  EXPECT_NE(ErrorOf([&] { LoadIntrinsics(dir / "broken.yaml"); }).find("broken.yaml"), std::string::npos);
+  testing::WriteTextFile(dir / "nok.yaml", "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n");
+  EXPECT_NE(ErrorOf([&] { LoadIntrinsics(dir / "nok.yaml"); }).find("camera_matrix"), std::string::npos);
+  testing::WriteTextFile(dir / "nosize.yaml", R"(%YAML:1.0
+---
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 900.5, 0., 640.2, 0., 901.0, 480.7, 0., 0., 1. ]
+)");
+  EXPECT_NE(ErrorOf([&] { LoadIntrinsics(dir / "nosize.yaml"); }).find("image size"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { LoadIntrinsics(dir / "missing.json"); }).find("missing.json"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace futureloc::predictor
