@@ -280,7 +280,7 @@ void RunEgoSpace(const EgoSpaceFlags& f) {
 
 struct TrainFlags {
   std::string corpus, output, basis = "pca", ground_plane = "estimate", pitch_bins = "9,21";
-  int components = 0, threads = 2, projection_dims = 32;
+  int components = 0, threads = 2, projection_dims = predictor::ModelOptions().projection_dims;
   double variance = 0.99;
   PriorFlags priors;
 };

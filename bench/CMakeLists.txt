@@ -3,3 +3,4 @@
 futureloc_add_benchmark(scenes SOURCES scenes_bench.cc DEPS futureloc::scenes)
 futureloc_add_benchmark(render SOURCES render_bench.cc DEPS futureloc::render)
 futureloc_add_benchmark(sim SOURCES sim_bench.cc DEPS futureloc::sim)
+futureloc_add_benchmark(predictor SOURCES predictor_bench.cc DEPS futureloc_test_training futureloc::nanoflann futureloc::hnswlib)

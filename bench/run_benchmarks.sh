@@ -51,6 +51,10 @@ tmp=$(mktemp -d)
 time_command "scene make --family mall" "$build_dir/app/futureloc" scene make --family mall --seed 7 -o "$tmp/mall.glb"
 time_command "scene info mall.glb" "$build_dir/app/futureloc" scene info "$tmp/mall.glb"
 time_command "scene map mall.glb" "$build_dir/app/futureloc" scene map "$tmp/mall.glb" -o "$tmp/mall.png"
+"$build_dir/app/futureloc" render --scene "$tmp/mall.glb" --at -20,0 --yaw 90 --pitch 10 --height 1.65 -o "$tmp/frame" > /dev/null 2>&1
+time_command "stereo (SGBM), 640x480" "$build_dir/app/futureloc" stereo --left "$tmp/frame/left.png" --right "$tmp/frame/right.png" --intrinsics "$tmp/frame/camera.json" --baseline 0.1 -o "$tmp/stereo"
+time_command "stereo (DP), 640x480" "$build_dir/app/futureloc" stereo --matcher dp --left "$tmp/frame/left.png" --right "$tmp/frame/right.png" --intrinsics "$tmp/frame/camera.json" --baseline 0.1 -o "$tmp/stereo_dp"
+time_command "egospace from depth" "$build_dir/app/futureloc" egospace --depth "$tmp/frame/depth_mm.png" --intrinsics "$tmp/frame/camera.json" --pitch-prior 10 -o "$tmp/ego"
 time_command "demo" "$build_dir/app/futureloc" demo -o "$tmp/demo"
 rm -rf "$tmp"
 echo "results in $out"

@@ -62,6 +62,11 @@ add_library(futureloc::ompl INTERFACE IMPORTED)
 target_include_directories(futureloc::ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(futureloc::ompl INTERFACE ${OMPL_LIBRARIES})
 
+# xxHash: the checksum of futureloc's binary files (XXH3-64, several GB/s,
+# where byte-wise FNV-1a took over half a second on a 425 MB model).
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+add_library(futureloc::xxhash ALIAS PkgConfig::XXHASH)
+
 # Render backends: at least one of OSMesa and EGL. OSMesa has no CMake config;
 # pkg-config it is. Mesa 25.1 removed OSMesa: there the build goes on with EGL
 # alone and `--gl osmesa` says it is not built in.

@@ -1,6 +1,13 @@
 #include "core/array_file.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <xxhash.h>
+
 #include <bit>
+#include <cerrno>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -31,7 +38,7 @@ void AppendRaw(std::string& out, const T& value) {
 }
 
 template <typename T>
-T ReadRaw(const std::string& bytes, size_t offset) {
+T ReadRaw(std::string_view bytes, size_t offset) {
   T value;
   std::memcpy(&value, bytes.data() + offset, sizeof(T));
   return value;
@@ -39,14 +46,40 @@ T ReadRaw(const std::string& bytes, size_t offset) {
 
 }  // namespace
 
-uint64_t Fnv1a64(std::string_view bytes) {
-  uint64_t hash = 0xCBF29CE484222325ULL;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 0x100000001B3ULL;
+uint64_t Checksum64(std::string_view bytes) { return XXH3_64bits(bytes.data(), bytes.size()); }
+
+// A read-only private mapping: the page cache's pages are used in place, so a
+// 400 MB model is neither zero-filled nor copied on its way in.
+struct ArrayFileReader::Mapping {
+  const char* data = nullptr;
+  size_t size = 0;
+  Mapping(const Mapping&) = delete;
+  Mapping& operator=(const Mapping&) = delete;
+  Mapping(const std::filesystem::path& path, size_t max_bytes) {
+    const std::string name = path.string();
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error)) throw InputError(name, "is a directory, not a file");
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw InputError(name, errno == ENOENT ? "no such file" : std::string("cannot open for reading: ") + std::strerror(errno));
+    struct stat info {};
+    if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+      ::close(fd);
+      throw InputError(name, "is not a regular file");
+    }
+    size = static_cast<size_t>(info.st_size);
+    if (size == 0 || size > max_bytes) {
+      ::close(fd);
+      throw InputError(name, size == 0 ? std::string("file is empty")
+                                       : fmt::format("file is {} bytes, more than the limit of {} bytes", size, max_bytes));
+    }
+    void* address = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    const int map_errno = errno;
+    ::close(fd);
+    if (address == MAP_FAILED) throw InputError(name, std::string("cannot map for reading: ") + std::strerror(map_errno));
+    data = static_cast<const char*>(address);
   }
-  return hash;
-}
+  ~Mapping() { ::munmap(const_cast<char*>(data), size); }
+};
 
 void ArrayFileWriter::Add(const std::string& name, const char* dtype, const void* data, size_t element_size,
                           std::vector<uint64_t> shape) {
@@ -99,7 +132,7 @@ std::string ArrayFileWriter::Encode() const {
     out.resize((out.size() + kAlignment - 1) / kAlignment * kAlignment, '\0');
     out.append(e.bytes);
   }
-  AppendRaw(out, Fnv1a64(out));
+  AppendRaw(out, Checksum64(out));
   return out;
 }
 
@@ -108,14 +141,16 @@ void ArrayFileWriter::Write(const std::filesystem::path& path) const { AtomicWri
 ArrayFileReader::ArrayFileReader(const std::filesystem::path& path, std::string_view magic, uint32_t version,
                                  std::string_view format_name, size_t max_bytes) {
   source_ = path.string();
-  bytes_ = ReadFileBytes(path, max_bytes);
+  mapping_ = std::make_shared<const Mapping>(path, max_bytes);
+  bytes_ = std::string_view(mapping_->data, mapping_->size);
   Parse(magic, version, format_name);
 }
 
 ArrayFileReader ArrayFileReader::FromBytes(std::string bytes, std::string source, std::string_view magic,
                                            uint32_t version, std::string_view format_name) {
   ArrayFileReader reader;
-  reader.bytes_ = std::move(bytes);
+  reader.owned_ = std::move(bytes);
+  reader.bytes_ = reader.owned_;
   reader.source_ = std::move(source);
   reader.Parse(magic, version, format_name);
   return reader;
@@ -123,13 +158,13 @@ ArrayFileReader ArrayFileReader::FromBytes(std::string bytes, std::string source
 
 void ArrayFileReader::Parse(std::string_view magic, uint32_t version, std::string_view format_name) {
   const auto fail = [&](const std::string& problem) { throw InputError(source_, problem); };
-  if (bytes_.size() < kFixedHeader + 8 || std::string_view(bytes_).substr(0, 8) != magic)
+  if (bytes_.size() < kFixedHeader + 8 || bytes_.substr(0, 8) != magic)
     fail(fmt::format("not a {} (wrong magic bytes)", format_name));
   const uint32_t file_version = ReadRaw<uint32_t>(bytes_, 8);
   if (file_version != version)
     fail(fmt::format("{} format version {}; this futureloc reads version {}", format_name, file_version, version));
   const uint64_t stored = ReadRaw<uint64_t>(bytes_, bytes_.size() - 8);
-  if (stored != Fnv1a64(std::string_view(bytes_).substr(0, bytes_.size() - 8)))
+  if (stored != Checksum64(bytes_.substr(0, bytes_.size() - 8)))
     fail(fmt::format("{} is damaged (checksum mismatch: truncated or modified)", format_name));
   const uint32_t header_length = ReadRaw<uint32_t>(bytes_, 12);
   if (header_length > kMaxHeader || kFixedHeader + header_length > bytes_.size() - 8)
@@ -188,6 +223,13 @@ std::vector<float> ArrayFileReader::F32(const std::string& name, const std::vect
   std::vector<float> out(a.bytes / 4);
   if (a.bytes) std::memcpy(out.data(), bytes_.data() + a.offset, a.bytes);
   return out;
+}
+
+std::span<const float> ArrayFileReader::F32View(const std::string& name, const std::vector<uint64_t>& shape) const {
+  const Array& a = Find(name, "f4", shape);
+  // Offsets are 64-byte aligned within the file and the file's start is page
+  // (mapping) or allocator aligned, so the floats are aligned.
+  return {reinterpret_cast<const float*>(bytes_.data() + a.offset), a.bytes / 4};
 }
 
 std::vector<double> ArrayFileReader::F64(const std::string& name, const std::vector<uint64_t>& shape) const {

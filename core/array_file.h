@@ -8,7 +8,7 @@
 //                        "arrays": [{"name", "dtype" ("f4", "f8", "u8"),
 //                        "shape": [...], "offset", "bytes"}]
 //   ...        arrays, each at a 64-byte-aligned offset
-//   last 8     uint64    FNV-1a 64 of every byte before it
+//   last 8     uint64    XXH3-64 (seed 0) of every byte before it
 //
 // The reader checks everything before it hands out a byte: magic, version,
 // header length, JSON, each array's dtype, shape, bounds and alignment, and
@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,7 +28,8 @@
 
 namespace futureloc {
 
-uint64_t Fnv1a64(std::string_view bytes);
+// XXH3-64 with seed 0, as `xxhash.xxh3_64_intdigest(data)` computes it.
+uint64_t Checksum64(std::string_view bytes);
 
 class ArrayFileWriter {
  public:
@@ -53,7 +56,7 @@ class ArrayFileWriter {
 
 class ArrayFileReader {
  public:
-  // Reads and validates the whole file. `format_name` appears in messages.
+  // Maps and validates the whole file. `format_name` appears in messages.
   ArrayFileReader(const std::filesystem::path& path, std::string_view magic, uint32_t version,
                   std::string_view format_name, size_t max_bytes = size_t{32} << 30);
   static ArrayFileReader FromBytes(std::string bytes, std::string source, std::string_view magic, uint32_t version,
@@ -67,6 +70,9 @@ class ArrayFileReader {
   std::vector<float> F32(const std::string& name, const std::vector<uint64_t>& shape) const;
   std::vector<double> F64(const std::string& name, const std::vector<uint64_t>& shape) const;
   std::vector<uint64_t> U64(const std::string& name, const std::vector<uint64_t>& shape) const;
+  // The same values in place, valid while the reader lives: loading a large
+  // model copies each array once, into its final home, rather than twice.
+  std::span<const float> F32View(const std::string& name, const std::vector<uint64_t>& shape) const;
 
  private:
   ArrayFileReader() = default;
@@ -77,7 +83,12 @@ class ArrayFileReader {
     size_t offset = 0, bytes = 0;
   };
   const Array& Find(const std::string& name, const char* dtype, const std::vector<uint64_t>& shape) const;
-  std::string bytes_;
+  // The file's bytes: a read-only private mapping of the file, or the string
+  // FromBytes was given.
+  struct Mapping;
+  std::shared_ptr<const Mapping> mapping_;
+  std::string owned_;
+  std::string_view bytes_;
   std::string source_;
   nlohmann::json header_;
   std::map<std::string, Array> arrays_;

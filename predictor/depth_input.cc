@@ -156,6 +156,10 @@ PinholeCamera LoadIntrinsics(const std::filesystem::path& path) {
   if (extension == ".json") {
     const nlohmann::json json = nlohmann::json::parse(bytes, nullptr, false);
     if (json.is_discarded()) throw InputError(source, "not valid JSON");
+    // Either the intrinsics themselves or a record that holds them under
+    // "intrinsics" (render's camera.json, a corpus frame's record).
+    if (json.is_object() && json.contains("intrinsics") && !json.contains("fx"))
+      return IntrinsicsFromJson(json["intrinsics"], source);
     return IntrinsicsFromJson(json, source);
   }
   if (extension != ".yaml" && extension != ".yml" && extension != ".xml")

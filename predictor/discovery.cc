@@ -34,23 +34,48 @@ OccludedSpace DiscoverOccludedSpace(const EgoSpaceMap& map, const std::vector<st
   const double radius = o.truncate_sigmas * o.sigma;
   const double inverse_two_sigma2 = 1.0 / (2.0 * o.sigma * o.sigma);
   const int reach = static_cast<int>(std::ceil(radius / o.raster.cell)) + 1;
+  // The Gaussian is separable: exp(-(dx^2 + dz^2) / 2 sigma^2) =
+  // exp(-dx^2 / 2 sigma^2) exp(-dz^2 / 2 sigma^2), so each point costs 2
+  // (2 reach + 1) exponentials instead of (2 reach + 1)^2.
+  std::vector<double> weight_x(static_cast<size_t>(2 * reach + 1)), weight_z(weight_x.size());
+  std::vector<double> dx2(weight_x.size()), dz2(weight_x.size());
+  const double radius2 = radius * radius;
   for (const auto& trajectory : trajectories)
     for (const Eigen::Vector2d& point : trajectory) {
       if (!point.allFinite()) continue;
       const double weight_phi = map.Evaluate(point.x(), point.y());  // phi~(B_i beta_j)
       // The cell containing the point (possibly outside the raster).
-      const int centre_column = static_cast<int>(std::floor((o.raster.x_extent - point.x()) / o.raster.cell));
-      const int centre_row = static_cast<int>(std::floor((o.raster.z_max - point.y()) / o.raster.cell));
-      for (int row = std::max(0, centre_row - reach); row <= std::min(rows - 1, centre_row + reach); ++row)
-        for (int column = std::max(0, centre_column - reach); column <= std::min(columns - 1, centre_column + reach);
-             ++column) {
-          const Eigen::Vector2d d = o.raster.CellCentre(column, row) - point;
-          const double d2 = d.squaredNorm();
-          if (d2 > radius * radius) continue;
-          const double k = std::exp(-d2 * inverse_two_sigma2);
-          space.support.at(column, row) += static_cast<float>(k);
-          numerator.at(column, row) += static_cast<float>(k * weight_phi);
+      const double cx = std::floor((o.raster.x_extent - point.x()) / o.raster.cell);
+      const double cz = std::floor((o.raster.z_max - point.y()) / o.raster.cell);
+      if (!(std::abs(cx) < 1e6 && std::abs(cz) < 1e6)) continue;  // far outside: no cell within reach
+      const int centre_column = static_cast<int>(cx), centre_row = static_cast<int>(cz);
+      const int row_begin = std::max(0, centre_row - reach), row_end = std::min(rows - 1, centre_row + reach);
+      const int column_begin = std::max(0, centre_column - reach), column_end = std::min(columns - 1, centre_column + reach);
+      if (row_begin > row_end || column_begin > column_end) continue;
+      for (int column = column_begin; column <= column_end; ++column) {
+        const auto k = static_cast<size_t>(column - column_begin);
+        const double d = o.raster.CellCentre(column, 0).x() - point.x();
+        dx2[k] = d * d;
+        weight_x[k] = std::exp(-dx2[k] * inverse_two_sigma2);
+      }
+      for (int row = row_begin; row <= row_end; ++row) {
+        const auto k = static_cast<size_t>(row - row_begin);
+        const double d = o.raster.CellCentre(0, row).y() - point.y();
+        dz2[k] = d * d;
+        weight_z[k] = std::exp(-dz2[k] * inverse_two_sigma2);
+      }
+      for (int row = row_begin; row <= row_end; ++row) {
+        const auto kz = static_cast<size_t>(row - row_begin);
+        float* support = space.support.row(row);
+        float* weighted = numerator.row(row);
+        for (int column = column_begin; column <= column_end; ++column) {
+          const auto kx = static_cast<size_t>(column - column_begin);
+          if (dx2[kx] + dz2[kz] > radius2) continue;  // truncated to a disc
+          const double k = weight_x[kx] * weight_z[kz];
+          support[column] += static_cast<float>(k);
+          weighted[column] += static_cast<float>(k * weight_phi);
         }
+      }
     }
   space.psi = Image<float>(columns, rows, 1, 0.0f);
   for (size_t i = 0; i < space.psi.size(); ++i) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -219,6 +220,7 @@ void Model::Save(const std::filesystem::path& path) const {
     writer.AddF32(prefix + "index_mean", bin.index.mean().data(), {ucells});
     const FeatureMatrix projection = bin.index.projection();  // row-major copy
     writer.AddF32(prefix + "index_projection", projection.data(), {ucells, m});
+    writer.AddF32(prefix + "index_projected", bin.index.projected().data(), {n, m});
     h["bin_projection_dims"].push_back(m);
   }
   writer.Write(path);
@@ -288,18 +290,20 @@ Model Model::Load(const std::filesystem::path& path) {
     const uint64_t n = bin_sizes[b], m = projection_dims[b];
     if (m < 1 || m > ucells) throw InputError(source, fmt::format("bin {} has {} projection dims", b, m));
     ModelBin& bin = model.bins_[b];
-    std::vector<float> features = reader.F32(prefix + "egospace", {n, ucells});
+    const std::span<const float> features = reader.F32View(prefix + "egospace", {n, ucells});
     for (float v : features)
-      if (!std::isfinite(v) || v < 0.0f || v > o.egospace.phi_max + 1e-6)
+      if (!(v >= 0.0f && v <= o.egospace.phi_max + 1e-6))  // also refuses NaN
         throw InputError(source, fmt::format("array '{}egospace' holds a value outside [0, phi_max]", prefix));
-    const std::vector<float> betas = reader.F32(prefix + "betas", {n, uk});
-    const std::vector<float> costs = reader.F32(prefix + "reference_costs", {n, uf});
-    const std::vector<float> index_mean = reader.F32(prefix + "index_mean", {ucells});
-    const std::vector<float> projection = reader.F32(prefix + "index_projection", {ucells, m});
+    const std::span<const float> betas = reader.F32View(prefix + "betas", {n, uk});
+    const std::span<const float> costs = reader.F32View(prefix + "reference_costs", {n, uf});
+    const std::span<const float> index_mean = reader.F32View(prefix + "index_mean", {ucells});
+    const std::span<const float> projection = reader.F32View(prefix + "index_projection", {ucells, m});
+    const std::span<const float> projected = reader.F32View(prefix + "index_projected", {n, m});
     finite(betas, prefix + "betas");
     finite(costs, prefix + "reference_costs");
     finite(index_mean, prefix + "index_mean");
     finite(projection, prefix + "index_projection");
+    finite(projected, prefix + "index_projected");
     const Eigen::Map<const FeatureMatrix> projection_matrix(projection.data(), cells, static_cast<Eigen::Index>(m));
     if (!(projection_matrix.transpose() * projection_matrix).isIdentity(1e-3f))
       throw InputError(source, fmt::format("bin {}'s retrieval projection is not orthonormal", b));
@@ -307,9 +311,10 @@ Model Model::Load(const std::filesystem::path& path) {
     const auto rows = static_cast<Eigen::Index>(n);
     bin.betas = Eigen::Map<const FeatureMatrix>(betas.data(), rows, k);
     bin.reference_costs = Eigen::Map<const FeatureMatrix>(costs.data(), rows, f);
-    bin.index.Restore(Eigen::Map<const FeatureMatrix>(features.data(), rows, cells),
-                      Eigen::Map<const Eigen::VectorXf>(index_mean.data(), cells),
-                      projection_matrix);
+    if (!bin.index.Restore(Eigen::Map<const FeatureMatrix>(features.data(), rows, cells),
+                           Eigen::Map<const Eigen::VectorXf>(index_mean.data(), cells), projection_matrix,
+                           Eigen::Map<const FeatureMatrix>(projected.data(), rows, static_cast<Eigen::Index>(m))))
+      throw InputError(source, fmt::format("bin {}'s projected coordinates do not match its maps", b));
   }
   if (model.size() == 0) throw InputError(source, "the model holds no training samples");
   return model;

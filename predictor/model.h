@@ -43,7 +43,7 @@ struct ModelOptions {
   double variance_target = 0.99;  // PCA: K from explained variance...
   int max_components = 12;
   int components = 0;             // ...unless this is set (PCA or DCT; DCT needs it even)
-  int projection_dims = 32;       // retrieval's pruning projection
+  int projection_dims = 128;       // retrieval's pruning projection
   double coefficient_margin = 0.25;  // the optimiser's box: training range widened by this fraction
   void Check() const;
 };

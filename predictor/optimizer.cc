@@ -62,7 +62,8 @@ double CostAndSubgradient(const EgoSpaceMap& map, const TrajectoryBasis& basis, 
     const double excess = Hinge(map.EvaluateWithGradient(p.x(), p.y(), &g) - reference[i]);
     if (excess > 0.0) {
       cost += excess;
-      *gradient += basis.basis().middleRows(2 * i, 2).transpose() * g;
+      for (Eigen::Index c = 0; c < beta.size(); ++c)
+        (*gradient)(c) += basis.basis()(2 * i, c) * g.x() + basis.basis()(2 * i + 1, c) * g.y();
     }
   }
   return cost;

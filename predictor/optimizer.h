@@ -25,9 +25,9 @@
 namespace futureloc::predictor {
 
 struct OptimizerOptions {
-  int max_iterations = 40;
+  int max_iterations = 25;
   double initial_step = 0.5;  // in coefficient units = metres of point motion (orthonormal B)
-  double min_step = 0.02;
+  double min_step = 0.05;
   double max_step = 2.0;
   void Check() const;
 };

@@ -28,22 +28,42 @@ cv::Mat Gray(const ImageRgb8& image) {
 // neighbour is darker than the centre.
 std::vector<uint32_t> Census(const cv::Mat& gray, int radius) {
   const int w = gray.cols, h = gray.rows;
-  std::vector<uint32_t> out(static_cast<size_t>(w) * h, 0);
-  for (int y = 0; y < h; ++y)
+  std::vector<uint32_t> out(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    const bool interior_row = y >= radius && y + radius < h;
     for (int x = 0; x < w; ++x) {
       const uint8_t centre = gray.at<uint8_t>(y, x);
       uint32_t code = 0;
-      for (int dy = -radius; dy <= radius; ++dy) {
-        const int yy = std::clamp(y + dy, 0, h - 1);
-        const uint8_t* row = gray.ptr<uint8_t>(yy);
-        for (int dx = -radius; dx <= radius; ++dx) {
-          if (dx == 0 && dy == 0) continue;
-          code = (code << 1) | (row[std::clamp(x + dx, 0, w - 1)] < centre ? 1u : 0u);
+      if (interior_row && x >= radius && x + radius < w) {
+        // No clamping away from the border (nearly every pixel).
+        for (int dy = -radius; dy <= radius; ++dy) {
+          const uint8_t* row = gray.ptr<uint8_t>(y + dy) + x;
+          for (int dx = -radius; dx <= radius; ++dx) {
+            if (dx == 0 && dy == 0) continue;
+            code = (code << 1) | (row[dx] < centre ? 1u : 0u);
+          }
+        }
+      } else {
+        for (int dy = -radius; dy <= radius; ++dy) {
+          const uint8_t* row = gray.ptr<uint8_t>(std::clamp(y + dy, 0, h - 1));
+          for (int dx = -radius; dx <= radius; ++dx) {
+            if (dx == 0 && dy == 0) continue;
+            code = (code << 1) | (row[std::clamp(x + dx, 0, w - 1)] < centre ? 1u : 0u);
+          }
         }
       }
       out[static_cast<size_t>(y) * w + x] = code;
     }
+  }
   return out;
+}
+
+// Bits set in a 32-bit word (SWAR): baseline x86-64 has no POPCNT, and
+// __builtin_popcount would call libgcc once per cost entry.
+inline uint32_t BitCount(uint32_t v) {
+  v = v - ((v >> 1) & 0x55555555u);
+  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+  return (((v + (v >> 4)) & 0x0F0F0F0Fu) * 0x01010101u) >> 24;
 }
 
 // Cost volume of one pyramid level: for each pixel, `count` candidate
@@ -63,41 +83,57 @@ CostVolume BuildCosts(const std::vector<uint32_t>& left, const std::vector<uint3
   v.count = count;
   v.base = base;
   const size_t n = static_cast<size_t>(w) * h * count;
-  std::vector<uint16_t> raw(n);
+  // Scratch reused across calls (a fresh multi-megabyte buffer costs page
+  // faults and zero filling on every frame).
+  thread_local std::vector<uint16_t> raw;
+  thread_local std::vector<uint32_t> along_x;
+  raw.resize(n);
+  along_x.resize(n);
   const uint16_t missing = static_cast<uint16_t>(census_bits);  // no match inside the image: the worst cost
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t pixel = static_cast<size_t>(y) * w + x;
       const uint32_t l = left[pixel];
+      const uint32_t* right_row = &right[static_cast<size_t>(y) * w];
+      uint16_t* out = &raw[pixel * count];
       for (int j = 0; j < count; ++j) {
-        const int d = base[pixel] + j;
-        const int xr = x - d;
-        raw[pixel * count + j] =
-            (d < 0 || xr < 0) ? missing : static_cast<uint16_t>(__builtin_popcount(l ^ right[static_cast<size_t>(y) * w + xr]));
+        const int xr = x - (base[pixel] + j);
+        out[j] = (xr < 0 || xr > x) ? missing : static_cast<uint16_t>(BitCount(l ^ right_row[xr]));
       }
     }
-  // Box aggregation in x then y, per candidate index. The candidates of
-  // neighbouring pixels are the same disparities only at the coarsest level
-  // (one base); finer levels have per-pixel bands, so aggregation there sums
-  // the same index, which the band's smoothness keeps close.
-  v.cost.assign(n, 0);
-  std::vector<uint32_t> tmp(n);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int j = 0; j < count; ++j) {
-        uint32_t sum = 0;
-        for (int dx = -aggregation; dx <= aggregation; ++dx)
-          sum += raw[(static_cast<size_t>(y) * w + std::clamp(x + dx, 0, w - 1)) * count + j];
-        tmp[(static_cast<size_t>(y) * w + x) * count + j] = sum;
+  // Box aggregation in x then y, per candidate index, with running sums
+  // (clamped at the borders). The candidates of neighbouring pixels are the
+  // same disparities only at the coarsest level (one base); finer levels
+  // have per-pixel bands, so aggregation there sums the same index, which
+  // the band's smoothness keeps close.
+  const int a = aggregation;
+  for (int y = 0; y < h; ++y) {
+    const size_t row = static_cast<size_t>(y) * w;
+    for (int j = 0; j < count; ++j) {
+      uint32_t sum = 0;
+      for (int dx = -a; dx <= a; ++dx) sum += raw[(row + static_cast<size_t>(std::clamp(dx, 0, w - 1))) * count + j];
+      for (int x = 0; x < w; ++x) {
+        along_x[(row + x) * count + j] = sum;
+        const int leaving = std::clamp(x - a, 0, w - 1), entering = std::clamp(x + a + 1, 0, w - 1);
+        sum += raw[(row + entering) * count + j];
+        sum -= raw[(row + leaving) * count + j];
       }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int j = 0; j < count; ++j) {
-        uint32_t sum = 0;
-        for (int dy = -aggregation; dy <= aggregation; ++dy)
-          sum += tmp[(static_cast<size_t>(std::clamp(y + dy, 0, h - 1)) * w + x) * count + j];
-        v.cost[(static_cast<size_t>(y) * w + x) * count + j] = static_cast<uint16_t>(std::min<uint32_t>(sum, 65535u));
-      }
+    }
+  }
+  v.cost.resize(n);
+  const size_t plane = static_cast<size_t>(w) * count;
+  std::vector<uint32_t> sums(plane);
+  for (int dy = -a; dy <= a; ++dy) {
+    const uint32_t* source = &along_x[static_cast<size_t>(std::clamp(dy, 0, h - 1)) * plane];
+    for (size_t i = 0; i < plane; ++i) sums[i] += source[i];
+  }
+  for (int y = 0; y < h; ++y) {
+    uint16_t* out = &v.cost[static_cast<size_t>(y) * plane];
+    for (size_t i = 0; i < plane; ++i) out[i] = static_cast<uint16_t>(std::min<uint32_t>(sums[i], 65535u));
+    const uint32_t* leaving = &along_x[static_cast<size_t>(std::clamp(y - a, 0, h - 1)) * plane];
+    const uint32_t* entering = &along_x[static_cast<size_t>(std::clamp(y + a + 1, 0, h - 1)) * plane];
+    for (size_t i = 0; i < plane; ++i) sums[i] += entering[i] - leaving[i];
+  }
   return v;
 }
 

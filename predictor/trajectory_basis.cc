@@ -128,7 +128,14 @@ Eigen::VectorXd TrajectoryBasis::Decode(const Eigen::VectorXd& beta) const {
 }
 
 Eigen::Vector2d TrajectoryBasis::Point(const Eigen::VectorXd& beta, int i) const {
-  return basis_.middleRows(2 * i, 2) * beta + mean_.segment(2 * i, 2);
+  // Written out: the optimiser calls this millions of times, and Eigen's
+  // dynamic block product would allocate a temporary each time.
+  double x = mean_(2 * i), z = mean_(2 * i + 1);
+  for (Eigen::Index c = 0; c < basis_.cols(); ++c) {
+    x += basis_(2 * i, c) * beta(c);
+    z += basis_(2 * i + 1, c) * beta(c);
+  }
+  return {x, z};
 }
 
 ReconstructionCurve MeasureReconstruction(const Eigen::MatrixXd& train, const Eigen::MatrixXd& test, BasisKind kind,

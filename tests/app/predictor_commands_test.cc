@@ -151,7 +151,9 @@ void ExpectCleanFailure(const std::vector<std::string>& args, int code, const st
   ASSERT_EQ(lines.size(), 1u) << result.err;
   EXPECT_NE(lines[0].find(needle), std::string::npos) << lines[0];
   EXPECT_TRUE(result.out.empty()) << result.out;
-  if (!must_not_exist.empty()) EXPECT_FALSE(fs::exists(must_not_exist)) << must_not_exist;
+  if (!must_not_exist.empty()) {
+    EXPECT_FALSE(fs::exists(must_not_exist)) << must_not_exist;
+  }
 }
 
 TEST(PredictorCommands, BadInputIsOneClearLine) {

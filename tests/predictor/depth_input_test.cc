@@ -111,6 +111,12 @@ TEST(Intrinsics, JsonAndOpenCvYaml) {
   testing::WriteTextFile(dir / "cam.json", R"({"width": 640, "height": 480, "fx": 500, "fy": 501, "cx": 320, "cy": 240})");
   const PinholeCamera json = LoadIntrinsics(dir / "cam.json");
   EXPECT_EQ(json.fy, 501);
+  // A record holding them, as render's camera.json does.
+  testing::WriteTextFile(dir / "camera.json", R"({"baseline_m": 0.1, "intrinsics": {"width": 320, "height": 240,
+      "fx": 250, "fy": 251, "cx": 160, "cy": 120}})");
+  const PinholeCamera nested = LoadIntrinsics(dir / "camera.json");
+  EXPECT_EQ(nested.width, 320);
+  EXPECT_EQ(nested.fy, 251);
   // The layout OpenCV's calibration sample writes.
   testing::WriteTextFile(dir / "calib.yaml", R"(%YAML:1.0
 ---

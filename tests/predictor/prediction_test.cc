@@ -4,8 +4,12 @@
 
 #include <fstream>
 
-#include <gtest/gtest.h>
+#include <cstring>
 
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/array_file.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "tests/test_utility/test_utility.h"
@@ -56,7 +60,9 @@ TEST(Prediction, PredictsKTrajectoriesFromADepthImage) {
     const PredictedTrajectory& t = prediction.trajectories[i];
     EXPECT_LE(t.cost, t.initial_cost);
     EXPECT_EQ(t.points.size(), 30u);
-    if (i > 0) EXPECT_GE(t.map_distance, prediction.trajectories[i - 1].map_distance);
+    if (i > 0) {
+      EXPECT_GE(t.map_distance, prediction.trajectories[i - 1].map_distance);
+    }
   }
   EXPECT_EQ(prediction.occluded.psi.width(), prediction.occluded.raster.columns());
   // The same input gives the same prediction, bit for bit.
@@ -174,6 +180,29 @@ TEST(ModelFile, DamagedOrForeignFilesFailClearly) {
   AtomicWriteFile(dir / "empty.flm", "");
   ExpectLoadFails(dir / "empty.flm", "empty");
   ExpectLoadFails(dir / "missing.flm", "");
+}
+
+// A file altered by someone who also recomputed its checksum: the load still
+// refuses saved search coordinates that disagree with the maps.
+TEST(ModelFile, AlteredProjectedCoordinatesAreRefused) {
+  const std::filesystem::path dir = testing::ScratchDir();
+  RandomModel().Save(dir / "model.flm");
+  std::string bytes = testing::ReadTextFile(dir / "model.flm");
+  uint32_t header_length = 0;
+  std::memcpy(&header_length, bytes.data() + 12, 4);
+  const nlohmann::json header = nlohmann::json::parse(bytes.substr(16, header_length));
+  size_t offset = 0;
+  for (const auto& entry : header["arrays"])
+    if (entry["name"] == "bin0.index_projected") offset = entry["offset"];
+  ASSERT_GT(offset, 0u);
+  float value = 0.0f;
+  std::memcpy(&value, bytes.data() + offset, 4);
+  value += 0.5f;
+  std::memcpy(bytes.data() + offset, &value, 4);
+  const uint64_t checksum = Checksum64(std::string_view(bytes).substr(0, bytes.size() - 8));
+  std::memcpy(bytes.data() + bytes.size() - 8, &checksum, 8);
+  AtomicWriteFile(dir / "altered.flm", bytes);
+  ExpectLoadFails(dir / "altered.flm", "projected coordinates do not match");
 }
 
 TEST(ModelFile, TrainingRejectsBadSamples) {
