@@ -26,7 +26,7 @@ packages=(
   # OMPL's CMake config links these four, which libompl-dev does not pull in
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   # small libraries
-  libnanoflann-dev libhnswlib-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libfmt-dev libpng-dev libopenexr-dev libxxhash-dev
+  libnanoflann-dev libhnswlib-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libfmt-dev libpng-dev libopenexr-dev libxxhash-dev libdeflate-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -1,6 +1,7 @@
 # app: the `futureloc` program, a table of subcommands. Depends on every module.
 add_executable(futureloc
   cli.cc
+  corpus_commands.cc
   demo_command.cc
   main.cc
   render_command.cc

@@ -1,13 +1,20 @@
 #include "app/cli.h"
 
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/file_io.h"
+
+extern char** environ;
 
 namespace futureloc::app {
 
@@ -82,6 +89,24 @@ void RequireExtension(const std::filesystem::path& path, const std::string& exte
     start = end + 1;
   }
   throw UsageError(fmt::format("{} '{}' must end in {}", what, path.string(), extensions));
+}
+
+void RunSelf(const std::vector<std::string>& args) {
+  std::vector<std::string> storage = {"futureloc"};
+  storage.insert(storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::string command;
+  for (const std::string& a : args) command += (command.empty() ? "" : " ") + a;
+  pid_t pid = 0;
+  const int status = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ);
+  if (status != 0) throw Error(fmt::format("cannot run 'futureloc {}': {}", command, std::strerror(status)));
+  int result = 0;
+  while (waitpid(pid, &result, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(result) || WEXITSTATUS(result) != 0)
+    throw Error(fmt::format("'futureloc {}' failed (its message is above)", command));
 }
 
 void PrepareOutputFile(const std::filesystem::path& path) {

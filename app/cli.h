@@ -23,6 +23,7 @@ void RegisterVersionCommand(CLI::App& app, Action& action);
 void RegisterRenderCommand(CLI::App& app, Action& action);
 void RegisterSimulateCommand(CLI::App& app, Action& action);
 void RegisterPredictorCommands(CLI::App& app, Action& action);  // stereo, egospace, train, predict
+void RegisterCorpusCommands(CLI::App& app, Action& action);     // generate, corpus ...
 
 // --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
 struct LoadFlags {
@@ -44,6 +45,10 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count, const
 
 // Throws UsageError unless `path` ends in one of `extensions` (".glb,.obj").
 void RequireExtension(const std::filesystem::path& path, const std::string& extensions, const std::string& what);
+// Runs this program (/proc/self/exe) with `args`, its output going where
+// ours goes; throws Error naming the step when it does not exit 0.
+void RunSelf(const std::vector<std::string>& args);
+
 // Creates the parent directory of an output file if needed.
 void PrepareOutputFile(const std::filesystem::path& path);
 

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   app::RegisterRenderCommand(app, action);
   app::RegisterSimulateCommand(app, action);
   app::RegisterPredictorCommands(app, action);
+  app::RegisterCorpusCommands(app, action);
   app::RegisterVersionCommand(app, action);
   try {
     app.parse(argc, argv);

@@ -281,6 +281,7 @@ void RunEgoSpace(const EgoSpaceFlags& f) {
 struct TrainFlags {
   std::string corpus, output, basis = "pca", ground_plane = "estimate", pitch_bins = "9,21";
   int components = 0, threads = 2, projection_dims = predictor::ModelOptions().projection_dims;
+  bool from_depth = false;
   double variance = 0.99;
   PriorFlags priors;
 };
@@ -309,6 +310,7 @@ void RunTrain(const TrainFlags& f) {
   build.trajectory = options.trajectory;
   build.ground = f.priors.ToOptions();
   build.use_record_ground_plane = f.ground_plane == "record";
+  build.use_depth = f.from_depth;
   build.threads = f.threads;
   PrepareOutputFile(f.output);
   const std::vector<eval::TrainingRecord> records = eval::ReadTrainingManifest(f.corpus);
@@ -510,6 +512,8 @@ void RegisterPredictorCommands(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_option("--projection-dims", f->projection_dims, "dimensions of the retrieval index's pruning projection")
         ->capture_default_str();
+    cmd->add_flag("--from-depth", f->from_depth,
+                  "recompute EgoSpace maps from the depth images even where a corpus stores them");
     cmd->add_option("--threads", f->threads, "worker threads")->capture_default_str();
     AddPriorFlags(cmd, f->priors);
     cmd->callback([f, &action] { action = [f] { RunTrain(*f); }; });

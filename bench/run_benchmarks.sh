@@ -47,6 +47,16 @@ time_command() {
   printf '%-40s %8.3f s (median of 5)\n' "$label" "$median" | tee -a "$out/commands.txt"
 }
 : > "$out/commands.txt"
+# Long commands, once each, into fresh directories.
+time_once() {
+  local label="$1"
+  shift
+  local start end
+  start=$(date +%s.%N)
+  "$@" > "$out/last_command.txt" 2>&1
+  end=$(date +%s.%N)
+  printf '%-40s %8.3f s (once)\n' "$label" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" | tee -a "$out/commands.txt"
+}
 tmp=$(mktemp -d)
 time_command "scene make --family mall" "$build_dir/app/futureloc" scene make --family mall --seed 7 -o "$tmp/mall.glb"
 time_command "scene info mall.glb" "$build_dir/app/futureloc" scene info "$tmp/mall.glb"
@@ -55,6 +65,14 @@ time_command "scene map mall.glb" "$build_dir/app/futureloc" scene map "$tmp/mal
 time_command "stereo (SGBM), 640x480" "$build_dir/app/futureloc" stereo --left "$tmp/frame/left.png" --right "$tmp/frame/right.png" --intrinsics "$tmp/frame/camera.json" --baseline 0.1 -o "$tmp/stereo"
 time_command "stereo (DP), 640x480" "$build_dir/app/futureloc" stereo --matcher dp --left "$tmp/frame/left.png" --right "$tmp/frame/right.png" --intrinsics "$tmp/frame/camera.json" --baseline 0.1 -o "$tmp/stereo_dp"
 time_command "egospace from depth" "$build_dir/app/futureloc" egospace --depth "$tmp/frame/depth_mm.png" --intrinsics "$tmp/frame/camera.json" --pitch-prior 10 -o "$tmp/ego"
-time_command "demo" "$build_dir/app/futureloc" demo -o "$tmp/demo"
+time_once "generate --preset tiny -j 1" "$build_dir/app/futureloc" generate --preset tiny -j 1 -o "$tmp/tiny"
+time_once "generate --preset demo -j 1" "$build_dir/app/futureloc" generate --preset demo -j 1 -o "$tmp/demo1"
+grep "frames/s" "$out/last_command.txt" | tee -a "$out/commands.txt"
+time_once "generate --preset demo -j 2" "$build_dir/app/futureloc" generate --preset demo -j 2 -o "$tmp/demo2"
+grep "frames/s" "$out/last_command.txt" | tee -a "$out/commands.txt"
+time_once "generate demo --mode features -j 1" "$build_dir/app/futureloc" generate --preset demo --mode features -j 1 -o "$tmp/demof"
+grep "frames/s" "$out/last_command.txt" | tee -a "$out/commands.txt"
+time_once "train on the demo corpus" "$build_dir/app/futureloc" train --corpus "$tmp/demo2" -o "$tmp/model.flm"
+time_once "demo (the main job)" "$build_dir/app/futureloc" demo -o "$tmp/demo"
 rm -rf "$tmp"
 echo "results in $out"

@@ -67,6 +67,11 @@ target_link_libraries(futureloc::ompl INTERFACE ${OMPL_LIBRARIES})
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 add_library(futureloc::xxhash ALIAS PkgConfig::XXHASH)
 
+# libdeflate: PNG writing (the corpus writes four images per frame; zlib
+# through libpng made writing a third of generation time).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+add_library(futureloc::deflate ALIAS PkgConfig::LIBDEFLATE)
+
 # Render backends: at least one of OSMesa and EGL. OSMesa has no CMake config;
 # pkg-config it is. Mesa 25.1 removed OSMesa: there the build goes on with EGL
 # alone and `--gl osmesa` says it is not built in.

@@ -13,4 +13,4 @@ futureloc_add_library(core
     npy.cc
     random.cc
   PUBLIC_DEPS Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE_DEPS PNG::PNG futureloc::xxhash)
+  PRIVATE_DEPS PNG::PNG futureloc::xxhash futureloc::deflate)

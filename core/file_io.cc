@@ -65,7 +65,8 @@ std::string ReadFileBytes(const fs::path& path, size_t max_bytes, bool allow_emp
   return bytes;
 }
 
-void AtomicWriteFile(const fs::path& path, std::string_view bytes) {
+void AtomicWriteFile(const fs::path& path, std::string_view bytes, Durability durability) {
+  const bool sync = durability == Durability::kSynced;
   static std::atomic<uint64_t> counter{0};
   const fs::path directory = path.parent_path();
   const std::string temp_name =
@@ -87,7 +88,7 @@ void AtomicWriteFile(const fs::path& path, std::string_view bytes) {
     }
     written += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  if ((sync && ::fsync(fd) != 0) || ::close(fd) != 0) {
     const int error = errno;
     ::unlink(temp_path.c_str());
     throw IoError(path.string(), "cannot flush to disk: " + ErrnoText(error));
@@ -101,7 +102,16 @@ void AtomicWriteFile(const fs::path& path, std::string_view bytes) {
     ::unlink(temp_path.c_str());
     throw IoError(path.string(), "cannot rename into place: " + ErrnoText(error));
   }
-  FsyncDirectory(directory);
+  if (sync) FsyncDirectory(directory);
+}
+
+void SyncFileSystem(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError(path.string(), "cannot open to flush: " + ErrnoText(errno));
+  const int status = ::syncfs(fd);
+  const int error = errno;
+  ::close(fd);
+  if (status != 0) throw IoError(path.string(), "cannot flush to disk: " + ErrnoText(error));
 }
 
 void EnsureDirectory(const fs::path& path) {

@@ -18,7 +18,16 @@ namespace futureloc {
 std::string ReadFileBytes(const std::filesystem::path& path, size_t max_bytes, bool allow_empty = false);
 
 // Writes `bytes` to `path` atomically (see above). Throws IoError.
-void AtomicWriteFile(const std::filesystem::path& path, std::string_view bytes);
+// kRenameOnly skips the two fsyncs: the file is still never seen partial
+// under its final name by any process, and survives the writer's death
+// (SIGKILL), but not necessarily a power cut; writers of many small files
+// use it and then make a batch durable with SyncFileSystem before the file
+// that declares the batch complete (the corpus's manifests).
+enum class Durability { kSynced, kRenameOnly };
+void AtomicWriteFile(const std::filesystem::path& path, std::string_view bytes, Durability durability = Durability::kSynced);
+
+// Flushes the file system that holds `path` (syncfs). Throws IoError.
+void SyncFileSystem(const std::filesystem::path& path);
 
 // Creates a directory and its parents; throws IoError when that fails or the
 // path exists and is not a directory.

@@ -1,5 +1,6 @@
 #include "core/image_io.h"
 
+#include <libdeflate.h>
 #include <png.h>
 
 #include <csetjmp>
@@ -15,14 +16,6 @@
 
 namespace futureloc {
 namespace {
-
-struct WriteBuffer {
-  std::string bytes;
-};
-
-void WriteCallback(png_structp png, png_bytep data, png_size_t length) {
-  static_cast<WriteBuffer*>(png_get_io_ptr(png))->bytes.append(reinterpret_cast<const char*>(data), length);
-}
 
 struct ReadCursor {
   const std::string* bytes;
@@ -61,33 +54,88 @@ int ColorType(int channels) {
   }
 }
 
+void AppendBigEndian32(std::string& out, uint32_t value) {
+  const char bytes[4] = {static_cast<char>(value >> 24), static_cast<char>(value >> 16), static_cast<char>(value >> 8),
+                         static_cast<char>(value)};
+  out.append(bytes, 4);
+}
+
+void AppendChunk(std::string& out, const char type[4], const std::string& data) {
+  AppendBigEndian32(out, static_cast<uint32_t>(data.size()));
+  const size_t start = out.size();
+  out.append(type, 4);
+  out.append(data);
+  AppendBigEndian32(out, libdeflate_crc32(0, out.data() + start, out.size() - start));
+}
+
+// A libdeflate compressor per thread and level (allocating one costs more
+// than compressing a small image).
+libdeflate_compressor* Compressor(int level) {
+  struct Cache {
+    libdeflate_compressor* by_level[13] = {};
+    ~Cache() {
+      for (libdeflate_compressor* c : by_level)
+        if (c) libdeflate_free_compressor(c);
+    }
+  };
+  thread_local Cache cache;
+  libdeflate_compressor*& c = cache.by_level[level];
+  if (!c) c = libdeflate_alloc_compressor(level);
+  if (!c) throw InternalError("cannot create a deflate compressor");
+  return c;
+}
+
+// PNG written directly: filtered scan lines deflated in one call by
+// libdeflate (several times faster than zlib through libpng at the fast
+// levels, and smaller), in one IDAT chunk. Filter: Sub for 8-bit samples
+// (rendered images), Up for 16-bit (depth, whose rows change slowly).
 template <typename T>
 std::string EncodePngImpl(const Image<T>& image, int compression) {
   FL_CHECK(!image.empty());
+  FL_CHECK(compression >= 0 && compression <= 9);
   constexpr int bit_depth = sizeof(T) * 8;
   const int color_type = ColorType(image.channels());
-  ErrorState error;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, ErrorCallback, WarningCallback);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) throw InternalError("cannot create a PNG encoder");
-  WriteBuffer buffer;
-  std::vector<png_bytep> rows(static_cast<size_t>(image.height()));
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw InternalError("PNG encoding failed: " + error.message);
+  const size_t pixel_bytes = static_cast<size_t>(image.channels()) * sizeof(T);
+  const size_t row_bytes = static_cast<size_t>(image.width()) * pixel_bytes;
+  std::string raw((row_bytes + 1) * static_cast<size_t>(image.height()), '\0');
+  std::vector<uint8_t> row(row_bytes), previous(row_bytes, 0);
+  for (int y = 0; y < image.height(); ++y) {
+    const T* samples = image.row(y);
+    for (size_t i = 0; i < row_bytes / sizeof(T); ++i) {  // big-endian samples
+      if constexpr (sizeof(T) == 2) {
+        row[2 * i] = static_cast<uint8_t>(samples[i] >> 8);
+        row[2 * i + 1] = static_cast<uint8_t>(samples[i] & 0xFF);
+      } else {
+        row[i] = static_cast<uint8_t>(samples[i]);
+      }
+    }
+    char* out = raw.data() + static_cast<size_t>(y) * (row_bytes + 1);
+    if constexpr (sizeof(T) == 1) {
+      out[0] = 1;  // Sub
+      for (size_t i = 0; i < row_bytes; ++i)
+        out[1 + i] = static_cast<char>(row[i] - (i >= pixel_bytes ? row[i - pixel_bytes] : 0));
+    } else {
+      out[0] = 2;  // Up
+      for (size_t i = 0; i < row_bytes; ++i) out[1 + i] = static_cast<char>(row[i] - previous[i]);
+      std::swap(row, previous);
+    }
   }
-  png_set_write_fn(png, &buffer, WriteCallback, nullptr);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()), static_cast<png_uint_32>(image.height()), bit_depth,
-               color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, compression);
-  png_write_info(png, info);
-  if (bit_depth == 16) png_set_swap(png);  // PNG stores 16-bit samples big-endian
-  for (int y = 0; y < image.height(); ++y)
-    rows[static_cast<size_t>(y)] = reinterpret_cast<png_bytep>(const_cast<T*>(image.row(y)));
-  png_write_image(png, rows.data());
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return std::move(buffer.bytes);
+  libdeflate_compressor* compressor = Compressor(compression);
+  std::string idat(libdeflate_zlib_compress_bound(compressor, raw.size()), '\0');
+  idat.resize(libdeflate_zlib_compress(compressor, raw.data(), raw.size(), idat.data(), idat.size()));
+  if (idat.empty()) throw InternalError("PNG encoding failed: deflate output did not fit its bound");
+  std::string header;
+  AppendBigEndian32(header, static_cast<uint32_t>(image.width()));
+  AppendBigEndian32(header, static_cast<uint32_t>(image.height()));
+  header += static_cast<char>(bit_depth);
+  header += static_cast<char>(color_type);
+  header.append(3, '\0');  // deflate, adaptive filtering, no interlace
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  png.reserve(png.size() + idat.size() + 64);
+  AppendChunk(png, "IHDR", header);
+  AppendChunk(png, "IDAT", idat);
+  AppendChunk(png, "IEND", std::string());
+  return png;
 }
 
 uint32_t ReadBigEndian32(const std::string& bytes, size_t offset) {

@@ -14,27 +14,63 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/log.h"
+#include "core/npy.h"
 #include "predictor/depth_input.h"
 #include "predictor/egospace.h"
 
 namespace futureloc::eval {
 namespace {
 
-std::vector<std::filesystem::path> ManifestsOf(const std::filesystem::path& directory) {
+// The manifests of a training directory and the directory their paths are
+// relative to: DIR/manifest.jsonl (a corpus's index or any training set),
+// else every DIR/episodes/*/manifest.jsonl of a corpus not yet indexed.
+struct Manifest {
+  std::filesystem::path path, base;
+};
+
+std::vector<Manifest> ManifestsOf(const std::filesystem::path& directory) {
   namespace fs = std::filesystem;
   std::error_code error;
   if (!fs::is_directory(directory, error))
     throw InputError(directory.string(), "is not a directory (a corpus or training directory is expected)");
-  std::vector<fs::path> manifests;
-  if (fs::is_regular_file(directory / "manifest.jsonl", error)) manifests.push_back(directory / "manifest.jsonl");
-  for (const fs::directory_entry& entry : fs::directory_iterator(directory, error)) {
-    if (!entry.is_directory() || entry.path().filename().string().rfind("shard-", 0) != 0) continue;
-    if (fs::is_regular_file(entry.path() / "manifest.jsonl", error)) manifests.push_back(entry.path() / "manifest.jsonl");
-  }
-  std::sort(manifests.begin(), manifests.end());
+  std::vector<Manifest> manifests;
+  if (fs::is_regular_file(directory / "manifest.jsonl", error)) return {{directory / "manifest.jsonl", directory}};
+  if (fs::is_directory(directory / "episodes", error))
+    for (const fs::directory_entry& entry : fs::directory_iterator(directory / "episodes", error))
+      if (entry.is_directory() && fs::is_regular_file(entry.path() / "manifest.jsonl", error))
+        manifests.push_back({entry.path() / "manifest.jsonl", directory});
+  std::sort(manifests.begin(), manifests.end(), [](const Manifest& a, const Manifest& b) { return a.path < b.path; });
   if (manifests.empty())
-    throw InputError(directory.string(), "holds no manifest.jsonl (nor shard-*/manifest.jsonl)");
+    throw InputError(directory.string(), "holds no manifest.jsonl (nor episodes/*/manifest.jsonl)");
   return manifests;
+}
+
+// A path field relative to the training directory, refusing escapes.
+std::filesystem::path RelativePath(const nlohmann::json& value, const char* key, const std::string& source,
+                                   const std::filesystem::path& base) {
+  if (!value.is_string()) throw InputError(source, fmt::format("'{}' must be a path string", key));
+  const std::string text = value.get<std::string>();
+  if (text.empty() || std::filesystem::path(text).is_absolute() || text.find("..") != std::string::npos)
+    throw InputError(source, fmt::format("{} path '{}' must be relative to the directory, without '..'", key, text));
+  return base / text;
+}
+
+std::optional<predictor::GroundPlaneModel> PlaneOf(const nlohmann::json& j, const char* key, const std::string& source) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return std::nullopt;
+  try {
+    const auto& n = it->at("normal");
+    predictor::GroundPlaneModel plane;
+    plane.normal_camera = Eigen::Vector3d(n.at(0).get<double>(), n.at(1).get<double>(), n.at(2).get<double>());
+    plane.eye_height = it->at("eye_height").get<double>();
+    if (!plane.normal_camera.allFinite() || std::abs(plane.normal_camera.norm() - 1.0) > 1e-4 ||
+        !std::isfinite(plane.eye_height) || plane.eye_height <= 0.0)
+      throw InputError(source, fmt::format("{} needs a unit normal and a positive eye height", key));
+    plane.normal_camera.normalize();
+    return plane;
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(source, fmt::format("{} must be {{\"normal\": [3 numbers], \"eye_height\": h}}", key));
+  }
 }
 
 }  // namespace
@@ -52,10 +88,12 @@ TrainingRecord ParseTrainingRecord(const std::string& line, const std::string& s
   record.source = source;
   try {
     record.frame = need("frame").get<uint64_t>();
-    const std::string depth = need("depth").get<std::string>();
-    if (depth.empty() || std::filesystem::path(depth).is_absolute() || depth.find("..") != std::string::npos)
-      throw InputError(source, fmt::format("depth path '{}' must be relative to the directory, without '..'", depth));
-    record.depth = base_directory / depth;
+    if (j.contains("depth")) record.depth = RelativePath(j["depth"], "depth", source, base_directory);
+    if (j.contains("egospace_exact") && !j["egospace_exact"].is_null())
+      record.egospace_exact = RelativePath(j["egospace_exact"], "egospace_exact", source, base_directory);
+    if (j.contains("egospace_stereo") && !j["egospace_stereo"].is_null())
+      record.egospace_stereo = RelativePath(j["egospace_stereo"], "egospace_stereo", source, base_directory);
+    record.has_stereo_plane_field = j.contains("ground_plane_stereo");
     record.depth_scale = j.value("depth_scale", 0.001);
     record.future_rate_hz = need("future_rate_hz").get<double>();
     for (const nlohmann::json& p : need("future_world")) {
@@ -74,27 +112,16 @@ TrainingRecord ParseTrainingRecord(const std::string& line, const std::string& s
     throw InputError(source, "future_rate_hz must be positive");
   for (const Eigen::Vector3d& p : record.future_world)
     if (!p.allFinite()) throw InputError(source, "future_world holds NaN or infinity");
-  if (const auto it = j.find("ground_plane_camera"); it != j.end()) {
-    try {
-      const auto& n = it->at("normal");
-      predictor::GroundPlaneModel plane;
-      plane.normal_camera = Eigen::Vector3d(n.at(0).get<double>(), n.at(1).get<double>(), n.at(2).get<double>());
-      plane.eye_height = it->at("eye_height").get<double>();
-      if (!plane.normal_camera.allFinite() || std::abs(plane.normal_camera.norm() - 1.0) > 1e-4 ||
-          !std::isfinite(plane.eye_height) || plane.eye_height <= 0.0)
-        throw InputError(source, "ground_plane_camera needs a unit normal and a positive eye height");
-      plane.normal_camera.normalize();
-      record.ground_plane = plane;
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(source, "ground_plane_camera must be {\"normal\": [3 numbers], \"eye_height\": h}");
-    }
-  }
+  record.ground_plane = PlaneOf(j, "ground_plane_camera", source);
+  record.ground_plane_stereo = PlaneOf(j, "ground_plane_stereo", source);
+  if (record.depth.empty() && !record.egospace_exact && !record.egospace_stereo)
+    throw InputError(source, "the record has neither 'depth' nor precomputed EgoSpace maps");
   return record;
 }
 
 std::vector<TrainingRecord> ReadTrainingManifest(const std::filesystem::path& directory) {
   std::vector<TrainingRecord> records;
-  for (const std::filesystem::path& manifest : ManifestsOf(directory)) {
+  for (const auto& [manifest, base] : ManifestsOf(directory)) {
     const std::string text = ReadFileBytes(manifest, size_t{4} << 30, /*allow_empty=*/true);
     size_t start = 0, line_number = 0;
     while (start < text.size()) {
@@ -104,8 +131,7 @@ std::vector<TrainingRecord> ReadTrainingManifest(const std::filesystem::path& di
       const std::string line = text.substr(start, end - start);
       start = end + 1;
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      records.push_back(ParseTrainingRecord(line, fmt::format("{}:{}", manifest.string(), line_number),
-                                            manifest.parent_path()));
+      records.push_back(ParseTrainingRecord(line, fmt::format("{}:{}", manifest.string(), line_number), base));
     }
   }
   if (records.empty()) throw InputError(directory.string(), "the manifests hold no records");
@@ -151,6 +177,22 @@ void ParallelFor(size_t count, int threads, const std::function<void(size_t)>& b
   if (failure) std::rethrow_exception(failure);
 }
 
+namespace {
+
+// A stored EgoSpace map (.npy, float32, radial x angular, values in [0, phi_max]).
+std::vector<float> LoadStoredMap(const std::filesystem::path& path, const predictor::EgoSpaceOptions& options) {
+  const Image<float> map = NpyToFloatImage(ReadNpy(path, size_t{64} << 20), path.string());
+  if (map.width() != options.angular_samples || map.height() != options.radial_samples)
+    throw InputError(path.string(), fmt::format("an EgoSpace map of {} x {}; the model uses {} x {}", map.height(),
+                                                map.width(), options.radial_samples, options.angular_samples));
+  std::vector<float> values(map.data(), map.data() + map.size());
+  for (float v : values)
+    if (!(v >= 0.0f && v <= options.phi_max + 1e-6)) throw InputError(path.string(), "holds a value outside [0, phi_max]");
+  return values;
+}
+
+}  // namespace
+
 std::vector<predictor::TrainingSample> BuildTrainingSamples(const std::vector<TrainingRecord>& records,
                                                             const SampleBuildOptions& options,
                                                             SampleBuildReport* report) {
@@ -170,25 +212,47 @@ std::vector<predictor::TrainingSample> BuildTrainingSamples(const std::vector<Tr
       outcomes[i] = Outcome::kShort;
       return;
     }
-    predictor::DepthInputOptions depth_options;
-    depth_options.scale = record.depth_scale;
-    const DepthImage depth = predictor::LoadDepth(record.depth, record.intrinsics, depth_options);
+    predictor::TrainingSample& sample = samples[i];
     predictor::EgoFrame frame;
-    if (options.use_record_ground_plane) {
-      if (!record.ground_plane) throw InputError(record.source, "the record has no ground_plane_camera");
-      frame = predictor::EgoFrame::FromGroundPlane(*record.ground_plane);
-    } else {
-      predictor::GroundPlaneOptions ground = options.ground;
-      ground.seed = record.frame;
-      const predictor::GroundPlaneResult fit = predictor::FitGroundPlane(depth, record.intrinsics, ground);
-      if (!fit.found()) {
+    // A corpus's precomputed map, with the plane it was computed in: the true
+    // one for the exact map, the one RANSAC found on the stereo depth for the
+    // stereo map (as at test time).
+    const std::optional<std::filesystem::path>& stored =
+        options.use_record_ground_plane ? record.egospace_exact : record.egospace_stereo;
+    if (stored && !options.use_depth) {
+      const std::optional<predictor::GroundPlaneModel>& plane =
+          options.use_record_ground_plane ? record.ground_plane : record.ground_plane_stereo;
+      if (!plane) {
+        if (options.use_record_ground_plane) throw InputError(record.source, "the record has no ground_plane_camera");
         outcomes[i] = Outcome::kNoPlane;
         return;
       }
-      frame = predictor::EgoFrame::FromGroundPlane(fit.plane);
+      frame = predictor::EgoFrame::FromGroundPlane(*plane);
+      sample.egospace = LoadStoredMap(*stored, options.egospace);
+    } else {
+      if (record.depth.empty()) throw InputError(record.source, "the record has no 'depth' to compute its map from");
+      if (!options.use_record_ground_plane && record.has_stereo_plane_field && !record.ground_plane_stereo && stored) {
+        outcomes[i] = Outcome::kNoPlane;
+        return;
+      }
+      predictor::DepthInputOptions depth_options;
+      depth_options.scale = record.depth_scale;
+      const DepthImage depth = predictor::LoadDepth(record.depth, record.intrinsics, depth_options);
+      if (options.use_record_ground_plane) {
+        if (!record.ground_plane) throw InputError(record.source, "the record has no ground_plane_camera");
+        frame = predictor::EgoFrame::FromGroundPlane(*record.ground_plane);
+      } else {
+        predictor::GroundPlaneOptions ground = options.ground;
+        ground.seed = record.frame;
+        const predictor::GroundPlaneResult fit = predictor::FitGroundPlane(depth, record.intrinsics, ground);
+        if (!fit.found()) {
+          outcomes[i] = Outcome::kNoPlane;
+          return;
+        }
+        frame = predictor::EgoFrame::FromGroundPlane(fit.plane);
+      }
+      sample.egospace = predictor::ComputeEgoSpace(depth, record.intrinsics, frame, options.egospace).values();
     }
-    predictor::TrainingSample& sample = samples[i];
-    sample.egospace = predictor::ComputeEgoSpace(depth, record.intrinsics, frame, options.egospace).values();
     sample.trajectory = FutureInEgoFrame(record.future_world, record.world_from_camera, frame, f);
     sample.pitch = frame.pitch;
     sample.id = record.frame;

@@ -1,5 +1,5 @@
 // Training sets for `futureloc train`: a directory of frame records, one
-// JSON object per line in manifest.jsonl (or in shard-*/manifest.jsonl),
+// JSON object per line in manifest.jsonl (or a corpus's episodes/*/manifest.jsonl),
 // each pointing at a depth image and giving the camera, its pose and the
 // wearer's future feet positions. docs/dataset.md documents the fields; the
 // corpus that `futureloc generate` writes is such a directory.
@@ -31,7 +31,11 @@ namespace futureloc::eval {
 struct TrainingRecord {
   uint64_t frame = 0;
   std::string source;                 // "<manifest>:<line>", for messages
-  std::filesystem::path depth;        // absolute
+  std::filesystem::path depth;        // absolute; empty when the record has only maps
+  std::optional<std::filesystem::path> egospace_exact;   // a corpus's map from exact depth, true plane
+  std::optional<std::filesystem::path> egospace_stereo;  // its map from stereo depth, RANSAC plane
+  std::optional<predictor::GroundPlaneModel> ground_plane_stereo;
+  bool has_stereo_plane_field = false;
   double depth_scale = 0.001;
   PinholeCamera intrinsics;
   Rigid3 world_from_camera = Rigid3::Identity();
@@ -51,6 +55,7 @@ struct SampleBuildOptions {
   predictor::TrajectoryOptions trajectory;
   predictor::GroundPlaneOptions ground;
   bool use_record_ground_plane = false;  // the true plane instead of RANSAC on the depth
+  bool use_depth = false;                // recompute maps from depth even where a corpus stores them
   int threads = 2;
 };
 

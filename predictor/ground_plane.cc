@@ -92,28 +92,35 @@ GroundPlaneResult FitGroundPlane(const DepthImage& depth, const PinholeCamera& c
     int cell = 0;  // coarse image cell, for local sampling
   };
   constexpr int kCellsX = 8, kCellsY = 6;
-  std::vector<Sample> points;
-  points.reserve(static_cast<size_t>(depth.width()) * depth.height() / 4);
+  // Valid pixels by index first (4 bytes each), unprojecting only the
+  // sampled ones: a dense stereo depth image has 300k valid pixels, and
+  // building a point for every one of them cost ten times the whole fit.
+  std::vector<uint32_t> valid;
+  valid.reserve(static_cast<size_t>(depth.width()) * depth.height());
   for (int y = 0; y < depth.height(); ++y) {
     const float* row = depth.row(y);
-    const int cell_y = y * kCellsY / depth.height();
     for (int x = 0; x < depth.width(); ++x) {
       const float z = row[x];
-      if (std::isfinite(z) && z > 0.0f && z <= o.max_depth)
-        points.push_back({camera.Unproject(x, y, z), cell_y * kCellsX + x * kCellsX / depth.width()});
+      if (std::isfinite(z) && z > 0.0f && z <= o.max_depth) valid.push_back(static_cast<uint32_t>(y * depth.width() + x));
     }
   }
-  result.valid_pixels = static_cast<int>(points.size());
-  if (points.size() < static_cast<size_t>(o.min_inliers)) {
+  result.valid_pixels = static_cast<int>(valid.size());
+  if (valid.size() < static_cast<size_t>(o.min_inliers)) {
     result.status = GroundPlaneStatus::kNoValidDepth;
-    result.message = fmt::format("only {} pixels have valid depth within {} m", points.size(), o.max_depth);
+    result.message = fmt::format("only {} pixels have valid depth within {} m", valid.size(), o.max_depth);
     return result;
   }
   Rng rng = Rng::Derive(o.seed, "ground_plane");
-  const size_t sample_count = std::min(points.size(), static_cast<size_t>(o.max_points));
+  const size_t sample_count = std::min(valid.size(), static_cast<size_t>(o.max_points));
   for (size_t i = 0; i < sample_count; ++i)
-    std::swap(points[i], points[i + rng.UniformInt(static_cast<uint64_t>(points.size() - i))]);
-  points.resize(sample_count);
+    std::swap(valid[i], valid[i + rng.UniformInt(static_cast<uint64_t>(valid.size() - i))]);
+  std::vector<Sample> points(sample_count);
+  for (size_t i = 0; i < sample_count; ++i) {
+    const int x = static_cast<int>(valid[i] % static_cast<uint32_t>(depth.width()));
+    const int y = static_cast<int>(valid[i] / static_cast<uint32_t>(depth.width()));
+    points[i] = {camera.Unproject(x, y, depth.at(x, y)),
+                 (y * kCellsY / depth.height()) * kCellsX + x * kCellsX / depth.width()};
+  }
   result.sampled_points = static_cast<int>(sample_count);
   // The samples of each coarse cell's 3x3 neighbourhood.
   std::vector<std::vector<uint32_t>> neighbourhood(kCellsX * kCellsY);

@@ -298,6 +298,8 @@ void DpOptions::Check() const {
     throw InputError("dp options", "uniqueness in (0, 1], max_cost positive");
 }
 
+void SetStereoThreads(int threads) { cv::setNumThreads(std::max(threads, 1)); }
+
 Image<float> ComputeDisparity(const ImageRgb8& left, const ImageRgb8& right, const StereoOptions& options) {
   if (left.empty() || right.empty()) throw InputError("stereo pair", "an image is empty");
   if (left.width() != right.width() || left.height() != right.height())

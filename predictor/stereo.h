@@ -60,6 +60,12 @@ struct StereoOptions {
   DpOptions dp;
 };
 
+// OpenCV's worker threads for the matchers (cv::setNumThreads): SGBM's
+// 3-way mode splits rows across them. Generation sets 1 per worker process,
+// so that its processes are the parallelism and results cannot depend on a
+// machine's core count.
+void SetStereoThreads(int threads);
+
 // Disparity of the left image. Throws InputError when the images differ in
 // size, are empty or too small for the options.
 Image<float> ComputeDisparity(const ImageRgb8& left, const ImageRgb8& right, const StereoOptions& options);

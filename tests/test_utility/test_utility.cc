@@ -5,9 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +45,11 @@ std::string ReadTextFile(const fs::path& path) {
 }
 
 CommandResult RunFutureloc(const std::vector<std::string>& args, const std::vector<std::string>& extra_env) {
+  return RunFuturelocAndSignal(args, extra_env, -1.0, 0);
+}
+
+CommandResult RunFuturelocAndSignal(const std::vector<std::string>& args, const std::vector<std::string>& extra_env,
+                                    double signal_after_s, int signal_number) {
   const char* bin = std::getenv("FUTURELOC_BIN");
   CommandResult result;
   if (!bin) {
@@ -74,7 +82,23 @@ CommandResult RunFutureloc(const std::vector<std::string>& args, const std::vect
     return result;
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  if (signal_after_s >= 0.0) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(signal_after_s);
+    bool exited = false;
+    while (std::chrono::steady_clock::now() < deadline)
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    if (!exited) {
+      ::kill(pid, signal_number);
+      waitpid(pid, &status, 0);
+    }
+  } else {
+    waitpid(pid, &status, 0);
+  }
   if (WIFSIGNALED(status)) {
     result.signaled = true;
     result.signal = WTERMSIG(status);

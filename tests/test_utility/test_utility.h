@@ -25,6 +25,11 @@ struct CommandResult {
 // Runs the futureloc binary (FUTURELOC_BIN, set by CTest) with `args`.
 CommandResult RunFutureloc(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {});
 
+// The same, sending `signal_number` (e.g. SIGKILL) after `signal_after_s`
+// seconds unless the program has exited by then.
+CommandResult RunFuturelocAndSignal(const std::vector<std::string>& args, const std::vector<std::string>& extra_env,
+                                    double signal_after_s, int signal_number);
+
 // The lines of `text`, without empty ones.
 std::vector<std::string> Lines(const std::string& text);
 

@@ -1,0 +1,302 @@
+#include "eval/corpus_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <variant>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/random.h"
+#include "scenes/families.h"
+
+namespace futureloc::eval {
+namespace {
+
+// One entry of the schema: a key, its type and range, and where it lives.
+struct Field {
+  const char* key;
+  std::variant<uint64_t CorpusConfig::*, int CorpusConfig::*, double CorpusConfig::*, std::string CorpusConfig::*> member;
+  double min, max;                   // numbers: the closed range
+  std::vector<std::string> choices;  // strings: the allowed values
+  const char* description;
+};
+
+const std::vector<Field>& Fields() {
+  static const std::vector<Field> fields = {
+      {"seed", &CorpusConfig::seed, 0, 1.8446744073709552e19, {}, "corpus seed: every scene, walker and noise draw derives from it"},
+      {"walkers_per_scene", &CorpusConfig::walkers_per_scene, 1, 1000, {}, "camera wearers (episodes) per scene"},
+      {"duration_s", &CorpusConfig::duration_s, 16, 86400, {}, "seconds each wearer walks (frames need 15 s of future)"},
+      {"sample_rate_hz", &CorpusConfig::sample_rate_hz, 0.1, 30, {}, "corpus frames per second of walking; 30 / rate must be an integer"},
+      {"crowd_density", &CorpusConfig::crowd_density, 0, 100, {}, "other pedestrians per 1000 m^2 of walkable ground"},
+      {"crowd_max", &CorpusConfig::crowd_max, 0, 200, {}, "largest crowd in one scene"},
+      {"width", &CorpusConfig::width, 64, 4096, {}, "image width, pixels"},
+      {"height", &CorpusConfig::height, 48, 4096, {}, "image height, pixels"},
+      {"horizontal_fov_deg", &CorpusConfig::horizontal_fov_deg, 20, 150, {}, "horizontal field of view, degrees"},
+      {"baseline_m", &CorpusConfig::baseline_m, 0.01, 1.0, {}, "stereo baseline, metres (the paper's rig: 0.10)"},
+      {"noise_sigma", &CorpusConfig::noise_sigma, 0, 20, {}, "Gaussian sensor noise, 8-bit levels"},
+      {"matcher", &CorpusConfig::matcher, 0, 0, {"sgbm", "dp"}, "stereo matcher for the estimated depth"},
+      {"num_disparities", &CorpusConfig::num_disparities, 16, 512, {}, "stereo search range, pixels (a multiple of 16)"},
+      {"png_compression", &CorpusConfig::png_compression, 0, 9, {}, "zlib level of the PNG files"},
+  };
+  return fields;
+}
+
+std::vector<std::string> FamilyNames() {
+  std::vector<std::string> names;
+  for (const scenes::FamilyInfo& family : scenes::Families()) names.push_back(family.name);
+  return names;
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+// YAML to JSON, keeping quoted scalars as strings and reading plain ones as
+// integers, numbers, booleans or strings, in that order.
+nlohmann::json YamlToJson(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      return nullptr;
+    case YAML::NodeType::Sequence: {
+      nlohmann::json array = nlohmann::json::array();
+      for (const YAML::Node& item : node) array.push_back(YamlToJson(item));
+      return array;
+    }
+    case YAML::NodeType::Map: {
+      nlohmann::json object = nlohmann::json::object();
+      for (const auto& item : node) object[item.first.as<std::string>()] = YamlToJson(item.second);
+      return object;
+    }
+    case YAML::NodeType::Scalar:
+      break;
+  }
+  const std::string text = node.Scalar();
+  if (node.Tag() == "!") return text;  // quoted
+  if (text == "true" || text == "false") return text == "true";
+  if (text.empty()) return text;
+  try {
+    size_t used = 0;
+    const long long value = std::stoll(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  try {
+    size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json CorpusConfig::ToJson() const {
+  nlohmann::json out;  // keys sorted: a fixed order, so corpus.json's bytes are fixed
+  out["format"] = "futureloc-corpus-config";
+  out["version"] = 1;
+  nlohmann::json scene_counts = nlohmann::json::object();
+  for (const std::string& family : FamilyNames())
+    if (const auto it = scenes.find(family); it != scenes.end() && it->second > 0) scene_counts[family] = it->second;
+  out["scenes"] = scene_counts;
+  out["mode"] = mode == CorpusMode::kFull ? "full" : "features";
+  for (const Field& field : Fields()) {
+    std::visit([&](auto member) { out[field.key] = this->*member; }, field.member);
+  }
+  return out;
+}
+
+std::vector<std::string> CorpusPresetNames() { return {"tiny", "demo", "paper"}; }
+
+CorpusConfig CorpusPreset(const std::string& name) {
+  CorpusConfig c;
+  if (name == "tiny") {
+    // One indoor and one outdoor scene, one short walk each: a few dozen frames.
+    c.scenes = {{"office", 1}, {"street", 1}};
+    c.duration_s = 20.0;
+    c.sample_rate_hz = 2.0;
+  } else if (name == "demo") {
+    // Every family once, a minute of walking each.
+    for (const std::string& family : FamilyNames()) c.scenes[family] = 1;
+    c.duration_s = 60.0;
+    c.sample_rate_hz = 2.0;
+  } else if (name == "paper") {
+    // EgoMotion: 21 scenes, 55,933 frames, 7.7 hours, indoor and outdoor.
+    // 11 indoor and 10 outdoor scenes, 4 walkers of 345 s each: 21 x 4 x
+    // (345 - 15) x 2 = 55,440 frames, 8.05 hours of walking.
+    c.scenes = {{"mall", 3}, {"grocery", 3}, {"showroom", 2}, {"office", 3},
+                {"campus", 3}, {"park", 2}, {"street", 3}, {"busstop", 2}};
+    c.walkers_per_scene = 4;
+    c.duration_s = 345.0;
+    c.sample_rate_hz = 2.0;
+    c.mode = CorpusMode::kFeatures;
+  } else {
+    throw UsageError(fmt::format("unknown preset '{}' (choose {})", name, JoinNames(CorpusPresetNames())));
+  }
+  return c;
+}
+
+CorpusConfig CorpusConfigFromJson(const nlohmann::json& json, const std::string& source, const CorpusConfig& base) {
+  const auto fail = [&](const std::string& key, const std::string& problem) {
+    throw InputError(source, key.empty() ? problem : key + ": " + problem);
+  };
+  if (!json.is_object()) fail("", "a corpus config must be a mapping of keys to values");
+  CorpusConfig config = base;
+  for (const auto& [key, value] : json.items()) {
+    if (key == "format" || key == "version") continue;  // written by ToJson
+    if (key == "scenes") {
+      if (!value.is_object()) fail(key, "must map family names to scene counts, e.g. {mall: 2, street: 1}");
+      config.scenes.clear();
+      const std::vector<std::string> families = FamilyNames();
+      for (const auto& [family, count] : value.items()) {
+        if (std::find(families.begin(), families.end(), family) == families.end())
+          fail(key, fmt::format("unknown family '{}' (families: {})", family, JoinNames(families)));
+        if (!count.is_number_integer() || count.get<long long>() < 0 || count.get<long long>() > 1000)
+          fail(key + "." + family, "must be an integer from 0 to 1000");
+        config.scenes[family] = count.get<int>();
+      }
+      continue;
+    }
+    if (key == "mode") {
+      if (!value.is_string() || (value != "full" && value != "features"))
+        fail(key, "must be 'full' (images and features) or 'features' (no images)");
+      config.mode = value == "full" ? CorpusMode::kFull : CorpusMode::kFeatures;
+      continue;
+    }
+    const auto field = std::find_if(Fields().begin(), Fields().end(), [&](const Field& f) { return key == f.key; });
+    if (field == Fields().end()) {
+      std::vector<std::string> known = {"scenes", "mode"};
+      for (const Field& f : Fields()) known.push_back(f.key);
+      fail(key, fmt::format("unknown key (known: {})", JoinNames(known)));
+    }
+    std::visit(
+        [&](auto member) {
+          using T = std::remove_reference_t<decltype(config.*member)>;
+          if constexpr (std::is_same_v<T, std::string>) {
+            if (!value.is_string()) fail(key, "must be a string");
+            const std::string text = value.get<std::string>();
+            if (std::find(field->choices.begin(), field->choices.end(), text) == field->choices.end())
+              fail(key, fmt::format("must be one of {}, not '{}'", JoinNames(field->choices), text));
+            config.*member = text;
+          } else {
+            if (!value.is_number()) fail(key, "must be a number");
+            const double number = value.get<double>();
+            if (std::is_integral_v<T> && !value.is_number_integer()) fail(key, "must be an integer");
+            if (!(number >= field->min && number <= field->max))
+              fail(key, fmt::format("must be from {} to {}, not {}", field->min, field->max, value.dump()));
+            if constexpr (std::is_same_v<T, uint64_t>) {
+              if (!value.is_number_unsigned() && value.get<long long>() < 0) fail(key, "must not be negative");
+              config.*member = value.get<uint64_t>();
+            } else {
+              config.*member = value.get<T>();
+            }
+          }
+        },
+        field->member);
+  }
+  // Relations between fields.
+  const double steps = 30.0 / config.sample_rate_hz;
+  if (std::abs(steps - std::round(steps)) > 1e-9)
+    fail("sample_rate_hz", fmt::format("30 / {} is not an integer (the simulation runs at 30 Hz)", config.sample_rate_hz));
+  if (config.num_disparities % 16 != 0) fail("num_disparities", "must be a multiple of 16");
+  if (config.num_disparities >= config.width) fail("num_disparities", "must be smaller than the image width");
+  int total = 0;
+  for (const auto& [family, count] : config.scenes) total += count;
+  if (total == 0) fail("scenes", "the corpus has no scenes");
+  return config;
+}
+
+CorpusConfig ReadCorpusConfig(const std::filesystem::path& path, const CorpusConfig& base) {
+  const std::string source = path.string();
+  const std::string text = ReadFileBytes(path, size_t{1} << 20);
+  const std::string extension = path.extension().string();
+  nlohmann::json json;
+  if (extension == ".json") {
+    json = nlohmann::json::parse(text, nullptr, false);
+    if (json.is_discarded()) throw InputError(source, "not valid JSON");
+  } else if (extension == ".yaml" || extension == ".yml") {
+    try {
+      json = YamlToJson(YAML::Load(text));
+    } catch (const YAML::Exception& e) {
+      throw InputError(source, fmt::format("not valid YAML (line {}: {})", e.mark.line + 1, e.msg));
+    }
+  } else {
+    throw InputError(source, "a corpus config must be .yaml, .yml or .json");
+  }
+  return CorpusConfigFromJson(json, source, base);
+}
+
+nlohmann::json CorpusConfigSchema() {
+  nlohmann::json properties = nlohmann::json::object();
+  properties["scenes"] = {{"type", "object"},
+                          {"description", "scenes per family"},
+                          {"propertyNames", {{"enum", FamilyNames()}}},
+                          {"additionalProperties", {{"type", "integer"}, {"minimum", 0}, {"maximum", 1000}}}};
+  properties["mode"] = {{"enum", {"full", "features"}}, {"description", "full: images and features; features: no images"}};
+  for (const Field& field : Fields()) {
+    nlohmann::json p = {{"description", field.description}};
+    std::visit(
+        [&](auto member) {
+          using T = std::remove_reference_t<decltype(std::declval<CorpusConfig>().*member)>;
+          if constexpr (std::is_same_v<T, std::string>) {
+            p["enum"] = field.choices;
+          } else {
+            p["type"] = std::is_integral_v<T> ? "integer" : "number";
+            p["minimum"] = field.min;
+            p["maximum"] = field.max;
+          }
+        },
+        field.member);
+    properties[field.key] = p;
+  }
+  properties["format"] = {{"const", "futureloc-corpus-config"}};
+  properties["version"] = {{"const", 1}};
+  return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+          {"title", "futureloc corpus config"},
+          {"type", "object"},
+          {"additionalProperties", false},
+          {"properties", properties}};
+}
+
+std::string CorpusUnit::name() const { return fmt::format("{:04d}-{}-s{:02d}-w{:02d}", index, family, scene, walker); }
+std::string CorpusUnit::scene_name() const { return fmt::format("{}-s{:02d}", family, scene); }
+
+std::vector<CorpusUnit> CorpusUnits(const CorpusConfig& config) {
+  std::vector<CorpusUnit> units;
+  for (const std::string& family : FamilyNames()) {
+    const auto it = config.scenes.find(family);
+    if (it == config.scenes.end()) continue;
+    for (int s = 0; s < it->second; ++s) {
+      const uint64_t scene_seed = MixSeed(config.seed, HashString(fmt::format("scene/{}/{}", family, s)));
+      for (int w = 0; w < config.walkers_per_scene; ++w) {
+        CorpusUnit unit;
+        unit.index = units.size();
+        unit.family = family;
+        unit.scene = s;
+        unit.walker = w;
+        unit.scene_seed = scene_seed;
+        unit.walker_seed = MixSeed(config.seed, HashString(fmt::format("walker/{}/{}/{}", family, s, w)));
+        units.push_back(unit);
+      }
+    }
+  }
+  return units;
+}
+
+std::vector<CorpusUnit> ShardUnits(const std::vector<CorpusUnit>& units, int shard, int num_shards) {
+  FL_CHECK(num_shards >= 1 && shard >= 0 && shard < num_shards);
+  std::vector<CorpusUnit> mine;
+  for (const CorpusUnit& unit : units)
+    if (unit.index % static_cast<size_t>(num_shards) == static_cast<size_t>(shard)) mine.push_back(unit);
+  return mine;
+}
+
+}  // namespace futureloc::eval

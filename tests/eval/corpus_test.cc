@@ -1,0 +1,250 @@
+// Corpus generation end to end on a small config: contents, geometry of the
+// trajectories, verification, sharding and merging, resuming.
+#include "eval/corpus.h"
+
+#include <cstdlib>
+#include <map>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/camera_io.h"
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/npy.h"
+#include "eval/occlusion_labels.h"
+#include "eval/training_set.h"
+#include "predictor/ego_frame.h"
+#include "sim/episode.h"
+#include "tests/test_utility/test_utility.h"
+
+namespace futureloc::eval {
+namespace {
+namespace fs = std::filesystem;
+
+// Four units (two scenes, two walkers each) of four frames, at 320 x 240.
+CorpusConfig SmallConfig() {
+  setenv("LP_NUM_THREADS", "1", 1);
+  CorpusConfig config = CorpusPreset("tiny");
+  config.walkers_per_scene = 2;
+  config.duration_s = 16.5;
+  config.width = 320;
+  config.height = 240;
+  config.num_disparities = 48;
+  return config;
+}
+
+void Generate(const CorpusConfig& config, const fs::path& root, int shard = 0, int num_shards = 1) {
+  PrepareCorpusDirectory(root, config);
+  UnitGenerator generator(config, root);
+  for (const CorpusUnit& unit : ShardUnits(CorpusUnits(config), shard, num_shards)) generator.Generate(unit);
+}
+
+// Every file under root except the shard summaries (timings), by relative path.
+std::map<std::string, std::string> Files(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string relative = fs::relative(entry.path(), root).generic_string();
+    if (relative.rfind("shards/", 0) == 0) continue;
+    files[relative] = testing::ReadTextFile(entry.path());
+  }
+  return files;
+}
+
+const fs::path& SmallCorpus() {
+  static const fs::path root = [] {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_corpus_test_{}", ::getpid());
+    fs::remove_all(dir);
+    Generate(SmallConfig(), dir);
+    IndexCorpus(dir);
+    return dir;
+  }();
+  return root;
+}
+
+std::vector<nlohmann::json> Records(const fs::path& root) {
+  std::vector<nlohmann::json> records;
+  for (const std::string& line : testing::Lines(testing::ReadTextFile(root / "manifest.jsonl")))
+    records.push_back(nlohmann::json::parse(line));
+  return records;
+}
+
+Eigen::Vector3d Point(const nlohmann::json& p) { return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; }
+
+TEST(Corpus, FramesHoldEverythingAndVerifyClean) {
+  const fs::path& root = SmallCorpus();
+  const VerifyReport report = VerifyCorpus(root);
+  for (const std::string& problem : report.problems) ADD_FAILURE() << problem;
+  EXPECT_EQ(report.units, 4u);
+  EXPECT_EQ(report.complete_units, 4u);
+  EXPECT_EQ(report.frames, 16u);
+  const std::vector<nlohmann::json> records = Records(root);
+  ASSERT_EQ(records.size(), 16u);
+  std::map<int, int> label_counts;
+  for (const nlohmann::json& r : records) {
+    for (const char* key : {"left", "right", "depth", "depth_exact", "egospace_exact", "labels_egospace", "labels_ground"})
+      EXPECT_TRUE(fs::is_regular_file(root / r[key].get<std::string>())) << key;
+    EXPECT_EQ(r["future_world"].size(), 30u);
+    EXPECT_EQ(r["future_ego"].size(), 30u);
+    EXPECT_EQ(r["future_camera"].size(), 30u);
+    EXPECT_GE(r["pitch_bin"].get<int>(), 0);
+    EXPECT_LE(r["pitch_bin"].get<int>(), 2);
+    EXPECT_TRUE(r["scene"]["environment"] == "indoor" || r["scene"]["environment"] == "outdoor");
+    const NpyArray labels = ReadNpy(root / r["labels_ground"].get<std::string>());
+    EXPECT_EQ(labels.dtype, "|u1");
+    ASSERT_EQ(labels.shape, (std::vector<size_t>{100, 100}));
+    for (unsigned char v : labels.data) {
+      ASSERT_LT(v, kNumGroundLabels);
+      ++label_counts[v];
+    }
+    const NpyArray map = ReadNpy(root / r["egospace_exact"].get<std::string>());
+    EXPECT_EQ(map.shape, (std::vector<size_t>{32, 32}));
+  }
+  EXPECT_GT(label_counts[static_cast<int>(GroundLabel::kVisible)], 0);
+  EXPECT_GT(label_counts[static_cast<int>(GroundLabel::kOutsideView)], 0);
+  EXPECT_GT(label_counts[static_cast<int>(GroundLabel::kOccluded)] + label_counts[static_cast<int>(GroundLabel::kOccupied)], 0);
+}
+
+TEST(Corpus, EgocentricTrajectoriesTransformBackToTheWorldPath) {
+  const fs::path& root = SmallCorpus();
+  for (const nlohmann::json& r : Records(root)) {
+    const Rigid3 world_from_camera = RigidFromJson(r["world_from_camera"], "record");
+    predictor::GroundPlaneModel plane;
+    plane.normal_camera = Point(r["ground_plane_camera"]["normal"]);
+    plane.eye_height = r["ground_plane_camera"]["eye_height"].get<double>();
+    const predictor::EgoFrame ego = predictor::EgoFrame::FromGroundPlane(plane);
+    const Rigid3 world_from_ego = world_from_camera * ego.camera_from_ego;
+    // The episode the frame comes from, at 30 Hz: the future is its feet 0.5 s apart.
+    const sim::Episode episode =
+        sim::ReadEpisode(root / "episodes" / r["unit"].get<std::string>() / "episode.json");
+    const double t = r["time_s"].get<double>();
+    for (size_t j = 0; j < 30; ++j) {
+      const Eigen::Vector3d world = Point(r["future_world"][j]);
+      const Eigen::Vector3d from_ego =
+          world_from_ego * Eigen::Vector3d(r["future_ego"][j][0].get<double>(), 0.0, r["future_ego"][j][1].get<double>());
+      // The ego frame's Y is the world's up: only the height differs.
+      EXPECT_NEAR(from_ego.x(), world.x(), 1e-6);
+      EXPECT_NEAR(from_ego.z(), world.z(), 1e-6);
+      EXPECT_NEAR((world_from_camera * Point(r["future_camera"][j]) - world).norm(), 0.0, 1e-6);
+      const auto step = static_cast<size_t>(std::lround((t + 0.5 * static_cast<double>(j + 1)) * 30.0));
+      EXPECT_NEAR((episode.feet[step] - world).norm(), 0.0, 2e-3);  // the episode file rounds to 1e-4
+    }
+  }
+}
+
+TEST(Corpus, TrainingReadsTheCorpus) {
+  const fs::path& root = SmallCorpus();
+  const std::vector<TrainingRecord> records = ReadTrainingManifest(root);
+  ASSERT_EQ(records.size(), 16u);
+  SampleBuildOptions options;
+  SampleBuildReport from_maps, from_depth;
+  const auto stored = BuildTrainingSamples(records, options, &from_maps);
+  options.use_depth = true;
+  const auto computed = BuildTrainingSamples(records, options, &from_depth);
+  EXPECT_GT(from_maps.used, 10u);
+  EXPECT_EQ(from_maps.used, from_depth.used);
+  // The stored stereo maps are those of the float depth; recomputing from the
+  // millimetre PNG gives nearly the same maps and the same futures.
+  for (size_t i = 0; i < std::min(stored.size(), computed.size()); ++i) {
+    // The planes differ by the millimetre quantisation (RANSAC sees other
+    // points): a tenth of a degree, centimetres at 15 s.
+    EXPECT_LT((stored[i].trajectory - computed[i].trajectory).cwiseAbs().maxCoeff(), 0.25);
+    double differing = 0;
+    for (size_t k = 0; k < stored[i].egospace.size(); ++k)
+      differing += std::abs(stored[i].egospace[k] - computed[i].egospace[k]) > 0.05;
+    EXPECT_LT(differing / 1024.0, 0.05);
+  }
+}
+
+TEST(Corpus, ThreeShardsMergedEqualOneRun) {
+  const fs::path dir = testing::ScratchDir();
+  std::vector<fs::path> shards;
+  for (int shard = 0; shard < 3; ++shard) {
+    shards.push_back(dir / fmt::format("shard{}", shard));
+    Generate(SmallConfig(), shards.back(), shard, 3);
+  }
+  EXPECT_THROW(IndexCorpus(shards[0]), InputError);  // incomplete on its own
+  EXPECT_EQ(MergeCorpora(shards, dir / "merged"), 4u);
+  EXPECT_EQ(Files(dir / "merged"), Files(SmallCorpus()));
+  EXPECT_TRUE(VerifyCorpus(dir / "merged").ok());
+}
+
+TEST(Corpus, VerifyNamesEveryBadFile) {
+  const fs::path dir = testing::ScratchDir() / "copy";
+  fs::copy(SmallCorpus(), dir, fs::copy_options::recursive);
+  const std::vector<nlohmann::json> records = Records(dir);
+  const fs::path flipped = dir / records[3]["left"].get<std::string>();
+  std::string bytes = testing::ReadTextFile(flipped);
+  bytes[bytes.size() / 2] ^= 0x01;
+  testing::WriteTextFile(flipped, bytes);
+  const fs::path removed = dir / records[7]["labels_ground"].get<std::string>();
+  fs::remove(removed);
+  const fs::path incomplete = dir / "episodes" / records[12]["unit"].get<std::string>() / "manifest.jsonl";
+  fs::remove(incomplete);
+  const VerifyReport report = VerifyCorpus(dir);
+  EXPECT_FALSE(report.ok());
+  const auto mentions = [&](const fs::path& path, const std::string& what) {
+    for (const std::string& p : report.problems)
+      if (p.find(path.string()) != std::string::npos && p.find(what) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(mentions(flipped, "checksum mismatch"));
+  EXPECT_TRUE(mentions(removed, "missing"));
+  EXPECT_TRUE(mentions(incomplete.parent_path(), "incomplete"));
+  EXPECT_EQ(report.complete_units, 3u);
+}
+
+TEST(Corpus, ResumingAnInterruptedUnitGivesTheSameBytes) {
+  const fs::path dir = testing::ScratchDir() / "resume";
+  fs::copy(SmallCorpus(), dir, fs::copy_options::recursive);
+  // What an interruption leaves: no manifest, the last frames missing, a
+  // frame whose record exists but whose image is damaged, a stray temporary.
+  const std::vector<nlohmann::json> records = Records(dir);
+  const fs::path unit = dir / "episodes" / records[4]["unit"].get<std::string>();
+  fs::remove(unit / "manifest.jsonl");
+  for (const auto& entry : fs::directory_iterator(unit))
+    if (entry.path().filename().string().rfind("000003", 0) == 0) fs::remove(entry.path());
+  testing::WriteTextFile(dir / records[5]["right"].get<std::string>(), "not a png");
+  testing::WriteTextFile(unit / ".000003.json.fltmp-1-0", "partial");
+  fs::remove(dir / "manifest.jsonl");
+  const CorpusConfig config = SmallConfig();
+  PrepareCorpusDirectory(dir, config);
+  UnitGenerator generator(config, dir);
+  size_t reused = 0;
+  for (const CorpusUnit& u : CorpusUnits(config)) reused += generator.Generate(u).reused_frames;
+  EXPECT_EQ(reused, 2u);  // frames 0 and 2 of that unit; 1 was damaged, 3 missing
+  IndexCorpus(dir);
+  EXPECT_EQ(Files(dir), Files(SmallCorpus()));
+}
+
+TEST(Corpus, ADirectoryWithAnotherCorpusIsRefused) {
+  const fs::path dir = testing::ScratchDir();
+  PrepareCorpusDirectory(dir / "a", SmallConfig());
+  CorpusConfig other = SmallConfig();
+  other.seed = 99;
+  EXPECT_THROW(PrepareCorpusDirectory(dir / "a", other), InputError);
+  fs::create_directories(dir / "b");
+  testing::WriteTextFile(dir / "b" / "notes.txt", "mine");
+  EXPECT_THROW(PrepareCorpusDirectory(dir / "b", SmallConfig()), InputError);
+  EXPECT_EQ(testing::ReadTextFile(dir / "b" / "notes.txt"), "mine");
+}
+
+TEST(Corpus, FeatureModeStoresNoImages) {
+  const fs::path dir = testing::ScratchDir();
+  CorpusConfig config = SmallConfig();
+  config.mode = CorpusMode::kFeatures;
+  config.scenes = {{"street", 1}};
+  config.walkers_per_scene = 1;
+  Generate(config, dir);
+  IndexCorpus(dir);
+  for (const auto& entry : fs::recursive_directory_iterator(dir / "episodes"))
+    EXPECT_NE(entry.path().extension(), ".png") << entry.path();
+  EXPECT_TRUE(VerifyCorpus(dir).ok());
+  SampleBuildReport report;
+  EXPECT_GT(BuildTrainingSamples(ReadTrainingManifest(dir), SampleBuildOptions(), &report).size(), 0u);
+}
+
+}  // namespace
+}  // namespace futureloc::eval
