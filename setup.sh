@@ -29,6 +29,8 @@ packages=(
   libnanoflann-dev libhnswlib-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libfmt-dev libpng-dev libopenexr-dev libxxhash-dev libdeflate-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the corpus read without futureloc (tests/eval/read_corpus.py)
+  python3-numpy python3-pandas python3-opencv python3-xxhash
 )
 
 missing=()
