@@ -2,6 +2,7 @@
 add_executable(futureloc
   cli.cc
   corpus_commands.cc
+  eval_commands.cc
   demo_command.cc
   main.cc
   render_command.cc

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -99,6 +100,7 @@ void RunSelf(const std::vector<std::string>& args) {
   argv.push_back(nullptr);
   std::string command;
   for (const std::string& a : args) command += (command.empty() ? "" : " ") + a;
+  std::fflush(nullptr);  // our output so far comes before the child's
   pid_t pid = 0;
   const int status = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ);
   if (status != 0) throw Error(fmt::format("cannot run 'futureloc {}': {}", command, std::strerror(status)));

@@ -24,6 +24,7 @@ void RegisterRenderCommand(CLI::App& app, Action& action);
 void RegisterSimulateCommand(CLI::App& app, Action& action);
 void RegisterPredictorCommands(CLI::App& app, Action& action);  // stereo, egospace, train, predict
 void RegisterCorpusCommands(CLI::App& app, Action& action);     // generate, corpus ...
+void RegisterEvalCommands(CLI::App& app, Action& action);       // eval, stress
 
 // --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
 struct LoadFlags {

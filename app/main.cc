@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   app::RegisterSimulateCommand(app, action);
   app::RegisterPredictorCommands(app, action);
   app::RegisterCorpusCommands(app, action);
+  app::RegisterEvalCommands(app, action);
   app::RegisterVersionCommand(app, action);
   try {
     app.parse(argc, argv);

@@ -232,7 +232,9 @@ UnitReport UnitGenerator::Generate(const CorpusUnit& unit, const std::atomic<boo
     s.scene.reset();
     s.map.reset();
     s.world.reset();
-    s.scene = std::make_unique<scenes::Scene>(scenes::MakeScene(unit.family, unit.scene_seed));
+    const scenes::FamilyOptions family_options = {{"density", config.occluder_density},
+                                                  {"height_scale", config.occluder_height}};
+    s.scene = std::make_unique<scenes::Scene>(scenes::MakeScene(unit.family, unit.scene_seed, family_options));
     s.world = std::make_unique<sim::CollisionWorld>(*s.scene);
     try {
       s.map = std::make_unique<sim::WalkableMap>(*s.scene, *s.world);

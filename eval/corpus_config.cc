@@ -34,6 +34,8 @@ const std::vector<Field>& Fields() {
       {"sample_rate_hz", &CorpusConfig::sample_rate_hz, 0.1, 30, {}, "corpus frames per second of walking; 30 / rate must be an integer"},
       {"crowd_density", &CorpusConfig::crowd_density, 0, 100, {}, "other pedestrians per 1000 m^2 of walkable ground"},
       {"crowd_max", &CorpusConfig::crowd_max, 0, 200, {}, "largest crowd in one scene"},
+      {"occluder_density", &CorpusConfig::occluder_density, 0, 4, {}, "multiplies every family's clutter (its density option)"},
+      {"occluder_height", &CorpusConfig::occluder_height, 0.25, 3, {}, "multiplies the height of obstacles and props (height_scale)"},
       {"width", &CorpusConfig::width, 64, 4096, {}, "image width, pixels"},
       {"height", &CorpusConfig::height, 48, 4096, {}, "image height, pixels"},
       {"horizontal_fov_deg", &CorpusConfig::horizontal_fov_deg, 20, 150, {}, "horizontal field of view, degrees"},
@@ -119,8 +121,9 @@ std::vector<std::string> CorpusPresetNames() { return {"tiny", "demo", "paper"};
 CorpusConfig CorpusPreset(const std::string& name) {
   CorpusConfig c;
   if (name == "tiny") {
-    // One indoor and one outdoor scene, one short walk each: a few dozen frames.
-    c.scenes = {{"office", 1}, {"street", 1}};
+    // Two indoor and two outdoor scenes, one short walk each: 44 frames, so
+    // that evaluation can train on one scene of each and test on the other.
+    c.scenes = {{"office", 1}, {"grocery", 1}, {"street", 1}, {"park", 1}};
     c.duration_s = 20.0;
     c.sample_rate_hz = 2.0;
   } else if (name == "demo") {

@@ -25,6 +25,8 @@ struct CorpusConfig {
   double duration_s = 60.0;       // per walker
   double sample_rate_hz = 2.0;    // corpus frames per second of walking (the sim runs at 30 Hz)
   double crowd_density = 4.0;     // other pedestrians per 1,000 m^2 of walkable ground
+  double occluder_density = 1.0;  // every family's `density` (clutter: furniture, props, vegetation)
+  double occluder_height = 1.0;   // every family's `height_scale` (obstacles and props)
   int crowd_max = 40;
   CorpusMode mode = CorpusMode::kFull;
   // Camera (the paper's rig, halved).

@@ -10,3 +10,5 @@ if(SYSTEM_PYTHON3)
   set_tests_properties(eval/python_readers PROPERTIES LABELS "eval" TIMEOUT 300
     ENVIRONMENT "FUTURELOC_BIN=$<TARGET_FILE:futureloc>;LP_NUM_THREADS=1")
 endif()
+futureloc_add_test(eval metrics DEPS ${EVAL_TEST_DEPS})
+futureloc_add_test(eval evaluation DEPS ${EVAL_TEST_DEPS})

@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 CorpusConfig SmallConfig() {
   setenv("LP_NUM_THREADS", "1", 1);
   CorpusConfig config = CorpusPreset("tiny");
+  config.scenes = {{"office", 1}, {"street", 1}};
   config.walkers_per_scene = 2;
   config.duration_s = 16.5;
   config.width = 320;

@@ -1,0 +1,399 @@
+#include "eval/report.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "eval/plot.h"
+
+namespace futureloc::eval {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The paper's Table "Average precision" (k = 100, 60, 30 per window), and its detection rates.
+struct PaperRow {
+  const char* method;
+  double values[9];
+};
+const PaperRow kPaperIndoor[] = {
+    {"going_straight", {0.571, 0.571, 0.571, 0.221, 0.221, 0.221, 0.124, 0.124, 0.124}},
+    {"pure_2d", {0.643, 0.507, 0.308, 0.524, 0.379, 0.217, 0.346, 0.229, 0.123}},
+    {"2d_ground_plane", {0.710, 0.556, 0.367, 0.561, 0.413, 0.267, 0.384, 0.261, 0.162}},
+    {"egospace", {0.690, 0.534, 0.341, 0.570, 0.265, 0.255, 0.401, 0.265, 0.156}},
+    {"egospace_optimized", {0.825, 0.687, 0.458, 0.693, 0.543, 0.331, 0.482, 0.347, 0.192}}};
+const PaperRow kPaperOutdoor[] = {
+    {"going_straight", {0.443, 0.443, 0.443, 0.259, 0.259, 0.259, 0.103, 0.103, 0.103}},
+    {"pure_2d", {0.535, 0.506, 0.303, 0.417, 0.391, 0.218, 0.267, 0.255, 0.142}},
+    {"2d_ground_plane", {0.554, 0.554, 0.350, 0.425, 0.407, 0.244, 0.293, 0.261, 0.135}},
+    {"egospace", {0.567, 0.527, 0.329, 0.432, 0.399, 0.233, 0.289, 0.250, 0.141}},
+    {"egospace_optimized", {0.683, 0.666, 0.441, 0.538, 0.522, 0.298, 0.373, 0.355, 0.171}}};
+const char* kMethodTitles[] = {"Going straight", "Pure 2D", "2D + ground plane", "EgoSpace w/o opt.", "EgoSpace w/ opt."};
+const char* kWindowNames[] = {"0-5 s", "5-10 s", "10-15 s"};
+
+std::string Base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const uint32_t a = static_cast<unsigned char>(bytes[i]);
+    const uint32_t b = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0;
+    const uint32_t c = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0;
+    const uint32_t triple = (a << 16) | (b << 8) | c;
+    out += table[(triple >> 18) & 63];
+    out += table[(triple >> 12) & 63];
+    out += i + 1 < bytes.size() ? table[(triple >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? table[triple & 63] : '=';
+  }
+  return out;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string Number(double v, int digits = 3) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "n/a"; }
+
+// One document written twice: Markdown beside its images, HTML with them inlined.
+class Document {
+ public:
+  explicit Document(fs::path directory) : directory_(std::move(directory)) {}
+  void Heading(int level, const std::string& text) {
+    md_ += std::string(static_cast<size_t>(level), '#') + " " + text + "\n\n";
+    html_ += fmt::format("<h{0}>{1}</h{0}>\n", level, Escape(text));
+  }
+  void Paragraph(const std::string& text) {
+    md_ += text + "\n\n";
+    html_ += "<p>" + Escape(text) + "</p>\n";
+  }
+  void Table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+    md_ += "|";
+    html_ += "<table><tr>";
+    for (const std::string& h : header) {
+      md_ += " " + h + " |";
+      html_ += "<th>" + Escape(h) + "</th>";
+    }
+    md_ += "\n|";
+    html_ += "</tr>\n";
+    for (size_t i = 0; i < header.size(); ++i) md_ += i == 0 ? " --- |" : " ---: |";
+    md_ += "\n";
+    for (const auto& row : rows) {
+      md_ += "|";
+      html_ += "<tr>";
+      for (const std::string& cell : row) {
+        md_ += " " + cell + " |";
+        html_ += "<td>" + Escape(cell) + "</td>";
+      }
+      md_ += "\n";
+      html_ += "</tr>\n";
+    }
+    md_ += "\n";
+    html_ += "</table>\n";
+  }
+  // Writes the image under figures/ and shows it.
+  void Image(const std::string& name, const ImageRgb8& image, const std::string& caption) {
+    const std::string bytes = EncodePng(image, 6);
+    EnsureDirectory(directory_ / "figures");
+    AtomicWriteFile(directory_ / "figures" / name, bytes);
+    md_ += fmt::format("![{}](figures/{})\n\n", caption, name);
+    html_ += fmt::format("<figure><img alt=\"{0}\" src=\"data:image/png;base64,{1}\"><figcaption>{0}</figcaption></figure>\n",
+                         Escape(caption), Base64(bytes));
+  }
+  void ImageRow(const std::vector<std::pair<std::string, ImageRgb8>>& images, const std::string& caption) {
+    EnsureDirectory(directory_ / "figures");
+    html_ += "<div class=\"row\">";
+    for (const auto& [name, image] : images) {
+      const std::string bytes = EncodePng(image, 6);
+      AtomicWriteFile(directory_ / "figures" / name, bytes);
+      md_ += fmt::format("<img src=\"figures/{}\" width=\"19%\"> ", name);
+      html_ += fmt::format("<img src=\"data:image/png;base64,{}\">", Base64(bytes));
+    }
+    md_ += "\n\n" + caption + "\n\n";
+    html_ += "</div><p class=\"caption\">" + Escape(caption) + "</p>\n";
+  }
+  void Write(const std::string& title) const {
+    AtomicWriteFile(directory_ / "report.md", md_);
+    const std::string html = fmt::format(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{}</title><style>"
+        "body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}"
+        "table{{border-collapse:collapse;margin:1em 0;font-size:13px}}td,th{{border:1px solid #ccc;padding:3px 7px;"
+        "text-align:right}}td:first-child,th:first-child{{text-align:left}}figure{{margin:1em 0}}"
+        ".row img{{width:19.5%;margin-right:0.5%}}.caption{{font-size:13px;color:#555}}</style></head><body>\n{}</body></html>\n",
+        Escape(title), html_);
+    AtomicWriteFile(directory_ / "index.html", html);
+  }
+
+ private:
+  fs::path directory_;
+  std::string md_, html_;
+};
+
+std::vector<double> Range(int n, double start = 1.0) {
+  std::vector<double> v(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) v[static_cast<size_t>(i)] = start + i;
+  return v;
+}
+
+}  // namespace
+
+void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, const fs::path& corpus, const fs::path& output) {
+  EnsureDirectory(output);
+  Document doc(output);
+  doc.Heading(1, "futureloc evaluation report");
+  doc.Paragraph(fmt::format(
+      "Corpus {}: {} training frames from {} scenes, {} test frames from {} other scenes (split seed {}, test "
+      "fraction {}). Depth source of the main tables: {}. Model: {} samples, {} PCA bases ({:.2f}% of the "
+      "variance). Precision: a test frame counts when one of the first k predicted trajectories stays within {} m "
+      "of the true one over the whole window (the paper's Section 6.1). Our figures first, the paper's in "
+      "parentheses: they are from real EgoMotion footage and people, ours from simulated walkers, so they are a "
+      "reference, not a target.",
+      corpus.string(), r.train_frames, r.split.train.size(), r.test_frames, r.split.test.size(), options.split_seed,
+      options.test_fraction, r.main_source, r.model_samples, r.model_components, 100.0 * r.model_explained,
+      options.epsilon_m));
+  std::string train_scenes, test_scenes;
+  for (const std::string& s : r.split.train) train_scenes += (train_scenes.empty() ? "" : ", ") + fs::path(s).stem().string();
+  for (const std::string& s : r.split.test) test_scenes += (test_scenes.empty() ? "" : ", ") + fs::path(s).stem().string();
+  doc.Paragraph("Training scenes: " + train_scenes + ". Test scenes: " + test_scenes + ".");
+  for (const auto& [what, why] : r.notes) doc.Paragraph("Not evaluated: " + what + ": " + why + ".");
+
+  // The precision table, laid out as the paper's.
+  doc.Heading(2, "Predictive precision");
+  const int ks[3] = {100, 60, 30};
+  for (const std::string group : {"indoor", "outdoor", "all"}) {
+    std::vector<std::string> header = {group == "all" ? "Pooled" : (group == "indoor" ? "Indoor" : "Outdoor")};
+    for (int w = 0; w < 3; ++w)
+      for (int k : ks) header.push_back(fmt::format("{} k={}", kWindowNames[w], k));
+    std::vector<std::vector<std::string>> rows;
+    for (size_t m = 0; m < kMethodNames.size(); ++m) {
+      const std::string& method = kMethodNames[m];
+      std::vector<std::string> row = {kMethodTitles[m]};
+      const auto mit = r.methods.find(method);
+      const MethodScores* s = nullptr;
+      if (mit != r.methods.end() && mit->second.count(group)) s = &mit->second.at(group);
+      const PaperRow* paper = nullptr;
+      if (group != "all")
+        for (const PaperRow& p : group == "indoor" ? kPaperIndoor : kPaperOutdoor)
+          if (method == p.method) paper = &p;
+      for (int w = 0; w < 3; ++w)
+        for (int i = 0; i < 3; ++i) {
+          const int k = ks[i];
+          std::string cell = s && static_cast<size_t>(k) <= s->precision[w].size() ? Number(s->precision[w][k - 1]) : "n/a";
+          if (paper) cell += fmt::format(" ({:.3f})", paper->values[w * 3 + i]);
+          row.push_back(cell);
+        }
+      rows.push_back(row);
+    }
+    if (r.methods.count("egospace_optimized") && r.methods.at("egospace_optimized").count(group))
+      header[0] += fmt::format(" ({} frames)", r.methods.at("egospace_optimized").at(group).frames);
+    doc.Table(header, rows);
+  }
+
+  // Honesty: does the method beat the baselines here?
+  {
+    std::string verdict;
+    for (int w = 0; w < 3; ++w) {
+      double best_baseline = -1;
+      std::string best_name;
+      for (size_t m = 0; m < 4; ++m) {
+        const auto it = r.methods.find(kMethodNames[m]);
+        if (it == r.methods.end() || !it->second.count("all")) continue;
+        const double v = it->second.at("all").precision[w].back();
+        if (v > best_baseline) best_baseline = v, best_name = kMethodTitles[m];
+      }
+      const double ours = r.methods.count("egospace_optimized") ? r.methods.at("egospace_optimized").at("all").precision[w].back() : 0;
+      verdict += fmt::format("{}: EgoSpace w/ opt. {} vs the best other method ({}) {}; ", kWindowNames[w], Number(ours),
+                             best_name, Number(best_baseline));
+      verdict += ours > best_baseline ? "it is better. " : "it is not better. ";
+    }
+    doc.Paragraph(fmt::format("At k = {}, pooled: {}", options.k_max, verdict));
+  }
+
+  // minADE / minFDE.
+  doc.Heading(2, "minADE and minFDE (metres, whole 15 s horizon)");
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (size_t m = 0; m < kMethodNames.size(); ++m) {
+      const auto it = r.methods.find(kMethodNames[m]);
+      if (it == r.methods.end() || !it->second.count("all")) continue;
+      const MethodScores& s = it->second.at("all");
+      std::vector<std::string> row = {kMethodTitles[m]};
+      for (int k : {1, 5, 20, 100})
+        row.push_back(static_cast<size_t>(k) <= s.min_ade.size() ? Number(s.min_ade[k - 1], 2) + " / " + Number(s.min_fde[k - 1], 2)
+                                                                  : "n/a");
+      row.push_back(fmt::format("{}/{}", s.predicted, s.frames));
+      rows.push_back(row);
+    }
+    doc.Table({"Method (pooled)", "k=1 ADE / FDE", "k=5", "k=20", "k=100", "frames predicted"}, rows);
+  }
+
+  // Precision against k, per window.
+  for (int w = 0; w < 3; ++w) {
+    LinePlot plot;
+    plot.title = fmt::format("Precision against k, {} (pooled)", kWindowNames[w]);
+    plot.x_label = "k";
+    plot.y_label = "precision";
+    plot.x_min = 1;
+    plot.x_max = options.k_max;
+    for (size_t m = 0; m < kMethodNames.size(); ++m) {
+      const auto it = r.methods.find(kMethodNames[m]);
+      if (it == r.methods.end() || !it->second.count("all")) continue;
+      plot.series.push_back({kMethodTitles[m], Range(options.k_max), it->second.at("all").precision[w], PlotColour(static_cast<int>(m))});
+    }
+    doc.Image(fmt::format("precision_k_window{}.png", w), DrawLinePlot(plot), plot.title);
+  }
+
+  // Depth source ablation.
+  doc.Heading(2, "Depth source ablation (pooled, k = 100)");
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& [source, methods] : r.ablation)
+      for (const std::string method : {"egospace", "egospace_optimized"}) {
+        if (!methods.count(method) || !methods.at(method).count("all")) continue;
+        const MethodScores& s = methods.at(method).at("all");
+        rows.push_back({source + (method == "egospace" ? ", EgoSpace w/o opt." : ", EgoSpace w/ opt."),
+                        Number(s.precision[0].back()), Number(s.precision[1].back()), Number(s.precision[2].back()),
+                        fmt::format("{}/{}", s.predicted, s.frames)});
+      }
+    doc.Table({"Depth, method", "0-5 s", "5-10 s", "10-15 s", "frames with a ground plane"}, rows);
+  }
+
+  // Trajectory bases.
+  doc.Heading(2, "Trajectory bases");
+  doc.Paragraph(fmt::format("Explained variance of held-out test trajectories against the number of bases K; 99% is "
+                            "reached at K = {} with PCA and K = {} with DCT (0: not within 12). The paper: 4 to 6.",
+                            r.pca_components_99, r.dct_components_99));
+  {
+    LinePlot plot;
+    plot.title = "Reconstruction error against K (test trajectories)";
+    plot.x_label = "K";
+    plot.y_label = "RMS error, m";
+    plot.x_min = 0;
+    plot.x_max = 12;
+    double top = 0.1;
+    for (double v : r.pca.rms_error_m) top = std::max(top, v);
+    for (double v : r.dct.rms_error_m) top = std::max(top, v);
+    plot.y_max = top * 1.05;
+    std::vector<double> pk(r.pca.components.begin(), r.pca.components.end()), dk(r.dct.components.begin(), r.dct.components.end());
+    plot.series.push_back({"PCA", pk, r.pca.rms_error_m, PlotColour(0)});
+    plot.series.push_back({"DCT", dk, r.dct.rms_error_m, PlotColour(1)});
+    doc.Image("reconstruction.png", DrawLinePlot(plot), plot.title);
+  }
+
+  // Gaze analysis.
+  doc.Heading(2, "Where people go relative to where they look");
+  {
+    LinePlot plot;
+    plot.title = "Direction to the position 10 s ahead, relative to the gaze";
+    plot.x_label = "degrees (> 0: left of the gaze)";
+    plot.y_label = "fraction";
+    plot.x_min = -90;
+    plot.x_max = 90;
+    double top = 0.05;
+    for (const auto& h : r.gaze_histograms)
+      for (double v : h) top = std::max(top, v);
+    plot.y_max = top * 1.1;
+    const char* names[3] = {"pitch < 9 deg", "9 - 21 deg", "> 21 deg"};
+    for (int b = 0; b < 3; ++b) {
+      std::vector<double> x;
+      for (int i = 0; i < 36; ++i) x.push_back(-87.5 + 5.0 * i);
+      plot.series.push_back({fmt::format("{} ({})", names[b], r.gaze_counts[b]), x, r.gaze_histograms[b], PlotColour(b)});
+    }
+    doc.Image("gaze.png", DrawLinePlot(plot), plot.title);
+  }
+
+  // Occluded space discovery.
+  doc.Heading(2, "Occluded space discovery against exact labels");
+  doc.Paragraph(fmt::format(
+      "Cells of the 0.2 m ground raster inside the field of view that are not visible; a detection is psi >= {} m; "
+      "it is true when the cell is occluded free ground (the rest is occupied or off the scene). The paper judged "
+      "its detections by hand; here every cell has an exact label. 'Found' is the share of occluded free ground "
+      "detected.",
+      options.psi_threshold));
+  {
+    std::vector<std::vector<std::string>> rows;
+    const std::map<std::string, double> paper = {{"mall", 0.5882}, {"grocery", 0.2371}, {"showroom", 0.3937},
+                                                 {"park", 0.6234}, {"busstop", 0.6593}, {"street", 0.6338}};
+    for (const auto& [key, d] : r.discovery) {
+      const auto p = paper.find(key);
+      rows.push_back({key, Number(d.detection_rate) + (p != paper.end() ? fmt::format(" ({:.4f})", p->second) : ""),
+                      Number(d.found), Number(d.curve.average_precision), std::to_string(d.curve.positives),
+                      std::to_string(d.curve.cells), std::to_string(d.frames)});
+    }
+    doc.Table({"Scenes", "Detection rate (paper)", "Found", "AP", "occluded cells", "hidden cells", "frames"}, rows);
+    LinePlot plot;
+    plot.title = "psi: precision against recall of occluded free ground";
+    plot.x_label = "recall";
+    plot.y_label = "precision";
+    int c = 0;
+    for (const std::string key : {"indoor", "outdoor", "all"}) {
+      if (!r.discovery.count(key)) continue;
+      const PrecisionRecall& pr = r.discovery.at(key).curve;
+      plot.series.push_back({fmt::format("{} (AP {})", key, Number(pr.average_precision)), pr.recall, pr.precision, PlotColour(c++)});
+    }
+    doc.Image("discovery_pr.png", DrawLinePlot(plot), plot.title);
+  }
+
+  // Qualitative panels.
+  if (!r.panels.empty()) {
+    doc.Heading(2, "Sample test frames");
+    doc.Paragraph("Each row: the image with the true trajectory coloured by time (blue now, red at 15 s); the stereo "
+                  "depth; the EgoSpace map with predicted (grey) and true (red) trajectories, seen from above; the "
+                  "trajectories on the image; psi over the image.");
+    for (size_t i = 0; i < r.panels.size(); ++i) {
+      const Panel& p = r.panels[i];
+      doc.ImageRow({{fmt::format("panel{}_image.png", i), p.image_with_truth},
+                    {fmt::format("panel{}_depth.png", i), p.depth},
+                    {fmt::format("panel{}_egospace.png", i), p.egospace},
+                    {fmt::format("panel{}_trajectories.png", i), p.trajectories},
+                    {fmt::format("panel{}_psi.png", i), p.psi}},
+                   p.name);
+    }
+  }
+  doc.Heading(2, "Timing");
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& [stage, seconds] : r.seconds) rows.push_back({stage, Number(seconds, 1)});
+    doc.Table({"Stage", "seconds"}, rows);
+  }
+  doc.Write("futureloc evaluation report");
+  AtomicWriteFile(output / "metrics.json", KeyMetrics(r).dump(2) + "\n");
+}
+
+std::vector<std::string> CompareMetrics(const nlohmann::json& expected, const nlohmann::json& actual) {
+  std::vector<std::string> problems;
+  for (const auto& [name, spec] : expected.items()) {
+    if (!spec.is_object() || !spec.contains("value") || !spec.contains("tolerance")) {
+      problems.push_back(fmt::format("{}: the expected entry needs 'value' and 'tolerance'", name));
+      continue;
+    }
+    const double want = spec["value"].get<double>(), tolerance = spec["tolerance"].get<double>();
+    if (!actual.contains(name) || !actual[name].is_number()) {
+      problems.push_back(fmt::format("{}: expected {:.4f}, the run has no such metric", name, want));
+      continue;
+    }
+    const double got = actual[name].get<double>();
+    if (!(std::abs(got - want) <= tolerance))
+      problems.push_back(fmt::format("{}: expected {:.4f} +- {:.4f}, got {:.4f}", name, want, tolerance, got));
+  }
+  return problems;
+}
+
+nlohmann::json ExpectedFromMetrics(const nlohmann::json& actual, double tolerance) {
+  nlohmann::json expected = nlohmann::json::object();
+  for (const auto& [name, value] : actual.items())
+    if (value.is_number()) expected[name] = {{"value", value}, {"tolerance", name.rfind("frames/", 0) == 0 ? 0.0 : tolerance}};
+  return expected;
+}
+
+}  // namespace futureloc::eval
