@@ -29,6 +29,7 @@ option(FUTURELOC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FUTURELOC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FUTURELOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FUTURELOC_WITH_EGL "Build the EGL (surfaceless) render backend" ON)
+option(FUTURELOC_FUZZ "Build the libFuzzer harnesses (clang; tests/fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Dependencies)
@@ -41,6 +42,13 @@ add_link_options(-Wl,--as-needed)
 if(FUTURELOC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(FUTURELOC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FUTURELOC_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage instrumentation everywhere; only the harnesses link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # The module order above, as targets.

@@ -3,13 +3,15 @@
 # apt-get, as root or through sudo), builds in Release, then runs a job.
 #
 #   ./setup.sh demo     install, build, run the main job on the built-in default
-#   ./setup.sh test     install, build, run the whole test suite
+#   ./setup.sh test     install, build, run the whole test suite, then the check below
+#   ./setup.sh check    the second build (clang, ASan + UBSan, fuzzers) and its runs
 #   ./setup.sh build    install and build only
 #   ./setup.sh bench    install, build, run the benchmarks (bench/run_benchmarks.sh)
 #
 # Safe to rerun: packages already present are not reinstalled and the build
 # is incremental. Environment: BUILD_DIR (default build), JOBS (default: all
-# cores), DEMO_DIR (default futureloc-demo).
+# cores), DEMO_DIR (default futureloc-demo), CHECK_BUILD_DIR (default
+# build-check), FUTURELOC_FUZZ_SECONDS (default 20 per fuzzer).
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -29,6 +31,8 @@ packages=(
   libnanoflann-dev libhnswlib-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libfmt-dev libpng-dev libopenexr-dev libxxhash-dev libdeflate-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the sanitizer and fuzzing build (./setup.sh check): clang, libFuzzer
+  clang libclang-rt-14-dev
   # the corpus read without futureloc (tests/eval/read_corpus.py)
   python3-numpy python3-pandas python3-opencv python3-xxhash
 )
@@ -60,12 +64,39 @@ cmake --build "$build_dir" -j "$jobs" >&2
 # llvmpipe's thread count is fixed so that renders repeat byte for byte.
 export LP_NUM_THREADS="${LP_NUM_THREADS:-1}"
 
+# The second build: clang with AddressSanitizer, UndefinedBehaviorSanitizer
+# and the libFuzzer harnesses (docs/reliability.md). Under the sanitizers it
+# runs the library tests (core, predictor, scenes, render, sim, eval) except
+# eval/evaluation (2.3 minutes under ASan, for CI's time) and render/golden
+# (its images were committed from the GCC build, and clang's floating point
+# places procedural props differently); the command-line tests (app/*,
+# regression/*) run in the first build only. Then every fuzzer for
+# FUTURELOC_FUZZ_SECONDS (20) each.
+check_dir="${CHECK_BUILD_DIR:-build-check}"
+run_check() {
+  echo "setup: building in ${check_dir} (clang, ASan + UBSan, fuzzers)" >&2
+  CC=clang CXX=clang++ cmake -S . -B "$check_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DFUTURELOC_SANITIZE=ON -DFUTURELOC_FUZZ=ON -DFUTURELOC_BUILD_BENCH=OFF >&2
+  cmake --build "$check_dir" -j "$jobs" >&2
+  # Leak checking is off: llvmpipe's and fontconfig's process-lifetime
+  # allocations are reported as leaks at exit.
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+  ctest --test-dir "$check_dir" -j "$jobs" --output-on-failure -LE fuzz \
+    -E '^(app/.*|regression/.*|eval/evaluation|render/golden)$'
+  ctest --test-dir "$check_dir" -j "$jobs" --output-on-failure -L fuzz
+}
+
 case "$job" in
   demo)
     exec "$build_dir/app/futureloc" demo -o "${DEMO_DIR:-futureloc-demo}"
     ;;
   test)
-    exec ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
+    ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
+    run_check
+    ;;
+  check)
+    run_check
     ;;
   build)
     ;;
@@ -73,7 +104,7 @@ case "$job" in
     exec bench/run_benchmarks.sh "$build_dir"
     ;;
   *)
-    echo "setup: error: unknown job '$job' (use demo, test, build or bench)" >&2
+    echo "setup: error: unknown job '$job' (use demo, test, check, build or bench)" >&2
     exit 2
     ;;
 esac

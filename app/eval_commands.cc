@@ -50,6 +50,7 @@ nlohmann::json ReadJsonFile(const std::string& path) {
 void RunEval(EvalFlags f) {
   f.options.depth_sources = SplitList(f.sources);
   f.options.Check();
+  eval::ReadCorpusDirectoryConfig(f.corpus);  // a bad corpus fails here, before any progress line
   LogInfo("evaluating {} (depth sources {})", f.corpus, f.sources);
   const eval::EvaluationResult result = eval::Evaluate(f.corpus, f.options);
   eval::WriteReport(result, f.options, f.corpus, f.output);

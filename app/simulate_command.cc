@@ -41,7 +41,7 @@ void RunSimulate(const SimulateFlags& flags) {
   options.crowd = flags.crowd;
   const auto planner = sim::ParsePlanner(flags.planner);
   if (!planner)
-    throw UsageError(fmt::format("--planner must be rrtconnect, rrtstar or prmstar, not '{}'", flags.planner));
+    throw UsageError(fmt::format("--planner must be rrtconnect, rrtstar, prmstar or lazyprmstar, not '{}'", flags.planner));
   options.plan.planner = *planner;
   if (!flags.camera_offset.empty()) {
     if (flags.camera_offset.size() != 3) throw UsageError("--camera-offset takes dx dy dz (m, camera axes)");
@@ -92,7 +92,7 @@ void RegisterSimulateCommand(CLI::App& app, Action& action) {
   cmd->add_option("--duration", flags->duration, "seconds to simulate")->capture_default_str();
   cmd->add_option("--rate", flags->rate, "frames per second")->capture_default_str();
   cmd->add_option("--crowd", flags->crowd, "other pedestrians")->capture_default_str();
-  cmd->add_option("--planner", flags->planner, "rrtconnect, rrtstar or prmstar")->capture_default_str();
+  cmd->add_option("--planner", flags->planner, "rrtconnect, rrtstar, prmstar (fast, not repeatable) or lazyprmstar (repeatable)")->capture_default_str();
   cmd->add_option("--camera-offset", flags->camera_offset,
                   "camera position relative to the eyes: dx dy dz (m, camera axes)")
       ->expected(3);

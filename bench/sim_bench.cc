@@ -94,7 +94,7 @@ void BM_WalkableMap(benchmark::State& state) {
 
 void PlannerArgs(benchmark::internal::Benchmark* b) {
   for (int64_t family = 0; family < static_cast<int64_t>(scenes::Families().size()); ++family)
-    for (int64_t planner : {0, 1, 2}) b->Args({family, planner});
+    for (int64_t planner : {0, 1, 2, 3}) b->Args({family, planner});
   b->Iterations(1)->Unit(benchmark::kMillisecond);
 }
 void FamilyArgs(benchmark::internal::Benchmark* b) {

@@ -214,7 +214,8 @@ PngHeader ReadPngHeader(const std::string& bytes, const std::string& source) {
   const uint32_t width = ReadBigEndian32(bytes, 16);
   const uint32_t height = ReadBigEndian32(bytes, 20);
   if (width == 0 || height == 0) throw InputError(source, "PNG header claims a zero image size");
-  if (static_cast<int64_t>(width) * height > kMaxImagePixels || width > 1u << 20 || height > 1u << 20)
+  // The side limits first: their product then cannot overflow (found by fuzz_image).
+  if (width > 1u << 20 || height > 1u << 20 || static_cast<int64_t>(width) * height > kMaxImagePixels)
     throw InputError(source, fmt::format("PNG header claims {}x{} pixels, more than the limit of {}", width, height,
                                          kMaxImagePixels));
   header.width = static_cast<int>(width);

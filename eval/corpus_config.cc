@@ -153,7 +153,10 @@ CorpusConfig CorpusConfigFromJson(const nlohmann::json& json, const std::string&
   };
   if (!json.is_object()) fail("", "a corpus config must be a mapping of keys to values");
   CorpusConfig config = base;
-  for (const auto& [key, value] : json.items()) {
+  for (const auto& item : json.items()) {
+    // Plain references: clang 14 cannot capture structured bindings in lambdas.
+    const std::string key = item.key();
+    const nlohmann::json& value = item.value();
     if (key == "format" || key == "version") continue;  // written by ToJson
     if (key == "scenes") {
       if (!value.is_object()) fail(key, "must map family names to scene counts, e.g. {mall: 2, street: 1}");

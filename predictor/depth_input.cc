@@ -168,11 +168,22 @@ PinholeCamera LoadIntrinsics(const std::filesystem::path& path) {
   try {
     cv::FileStorage storage(bytes, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     if (!storage.isOpened()) throw InputError(source, "OpenCV cannot parse it as a calibration file");
+    // OpenCV allocates rows x cols before it reads a matrix's data: check the
+    // claimed size first (a 48 GB allocation was found by fuzz_text).
+    const auto read_small_matrix = [&](const cv::FileNode& node, int max_elements, const char* key) {
+      const cv::FileNode rows = node["rows"], cols = node["cols"];
+      if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 || static_cast<int>(cols) < 1 ||
+          static_cast<int64_t>(static_cast<int>(rows)) * static_cast<int>(cols) > max_elements)
+        throw InputError(source, fmt::format("'{}' claims a size that no calibration matrix has", key));
+      cv::Mat m;
+      node >> m;
+      return m;
+    };
     cv::Mat k;
     for (const char* key : {"camera_matrix", "cameraMatrix", "K", "M1", "K1"}) {
       const cv::FileNode node = storage[key];
       if (!node.empty() && node.isMap()) {
-        node >> k;
+        k = read_small_matrix(node, 9, key);
         break;
       }
     }
@@ -207,14 +218,19 @@ PinholeCamera LoadIntrinsics(const std::filesystem::path& path) {
     for (const char* key : {"distortion_coefficients", "distCoeffs", "D", "D1"}) {
       const cv::FileNode node = storage[key];
       if (node.empty() || !node.isMap()) continue;
-      cv::Mat d;
-      node >> d;
+      const cv::Mat d = read_small_matrix(node, 16, key);
       if (!d.empty() && cv::norm(d) > 1e-9)
         LogWarning("{}: nonzero distortion coefficients: futureloc assumes undistorted, rectified images", source);
       break;
     }
+  } catch (const InputError&) {
+    throw;
   } catch (const cv::Exception& e) {
     throw InputError(source, fmt::format("OpenCV cannot parse it: {}", e.msg));
+  } catch (const std::exception& e) {
+    // OpenCV's parser also lets standard exceptions out (a std::length_error
+    // on a malformed YAML line, found by fuzz_text).
+    throw InputError(source, fmt::format("OpenCV cannot parse it ({})", e.what()));
   }
   camera.Check(source);
   return camera;

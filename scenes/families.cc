@@ -110,7 +110,8 @@ FamilyParams ResolveParams(const FamilyInfo& family, const FamilyOptions& option
   FamilyParams params;
   for (const ParamSpec& spec : specs) params.values_[spec.name] = spec.default_value;
   const std::string source = "family '" + family.name + "'";
-  for (const auto& [name, value] : options) {
+  for (const auto& [option_name, value] : options) {
+    const std::string& name = option_name;  // a plain reference: clang 14 cannot capture structured bindings
     const auto spec = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec& s) { return s.name == name; });
     if (spec == specs.end()) {
       std::string known;

@@ -1,5 +1,7 @@
 #include "scenes/mesh_precheck.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -31,9 +33,14 @@ int PlyScalarSize(const std::string& type) {
 }
 
 void PrecheckPly(const std::string& bytes, const std::string& source) {
-  const size_t end = bytes.find("end_header");
+  // end_header on a line of its own: "iend_header" once sent assimp into a
+  // loop that never ended (found by fuzz_mesh).
+  size_t end = bytes.find("\nend_header");
+  while (end != std::string::npos && end + 11 < bytes.size() && bytes[end + 11] != '\n' && bytes[end + 11] != '\r')
+    end = bytes.find("\nend_header", end + 1);
+  if (end != std::string::npos) ++end;  // the line's start
   if (bytes.rfind("ply", 0) != 0 || end == std::string::npos || end > (1u << 20))
-    throw InputError(source, "malformed PLY: no 'ply' magic or no end_header within the first megabyte");
+    throw InputError(source, "malformed PLY: no 'ply' magic or no end_header line within the first megabyte");
   size_t body = bytes.find('\n', end);
   body = body == std::string::npos ? bytes.size() : body + 1;
   const uint64_t body_bytes = bytes.size() - body;
@@ -50,12 +57,19 @@ void PrecheckPly(const std::string& bytes, const std::string& source) {
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (keyword.empty() || keyword == "ply" || keyword == "comment" || keyword == "obj_info") continue;
     if (keyword == "format") {
       words >> format;
     } else if (keyword == "element") {
       Element e;
       std::string count;
       words >> e.name >> count;
+      const bool identifier = !e.name.empty() && (std::isalpha(static_cast<unsigned char>(e.name[0])) || e.name[0] == '_') &&
+                              std::all_of(e.name.begin(), e.name.end(), [](char c) {
+                                return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                              });
+      if (!identifier) throw InputError(source, fmt::format("malformed PLY: element name '{}'", e.name));
       if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos || count.size() > 19)
         throw InputError(source, fmt::format("malformed PLY: element '{}' has count '{}'", e.name, count));
       e.count = std::stoull(count);
@@ -75,6 +89,8 @@ void PrecheckPly(const std::string& bytes, const std::string& source) {
       if (size == 0) throw InputError(source, fmt::format("malformed PLY: unknown property type in '{}'", line));
       elements.back().min_bytes += static_cast<uint64_t>(size);
       elements.back().properties++;
+    } else {
+      throw InputError(source, fmt::format("malformed PLY: unknown header line '{}'", line.substr(0, 60)));
     }
   }
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")

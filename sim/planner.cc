@@ -14,6 +14,7 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
@@ -134,12 +135,14 @@ std::string_view PlannerName(PlannerKind kind) {
       return "rrtstar";
     case PlannerKind::kPrmStar:
       return "prmstar";
+    case PlannerKind::kLazyPrmStar:
+      return "lazyprmstar";
   }
   return "unknown";
 }
 
 std::optional<PlannerKind> ParsePlanner(std::string_view name) {
-  for (PlannerKind kind : {PlannerKind::kRrtConnect, PlannerKind::kRrtStar, PlannerKind::kPrmStar})
+  for (PlannerKind kind : {PlannerKind::kRrtConnect, PlannerKind::kRrtStar, PlannerKind::kPrmStar, PlannerKind::kLazyPrmStar})
     if (PlannerName(kind) == name) return kind;
   return std::nullopt;
 }
@@ -289,7 +292,7 @@ PlanResult Planner::Plan(const Eigen::Vector2d& start, const Eigen::Vector2d& go
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   // PRM* stops when a solution satisfies the objective: any path does. (RRT*
   // improves for its own budget below.)
-  if (options.planner == PlannerKind::kPrmStar)
+  if (options.planner == PlannerKind::kPrmStar || options.planner == PlannerKind::kLazyPrmStar)
     objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
   pdef->setOptimizationObjective(objective);
 
@@ -312,6 +315,11 @@ PlanResult Planner::Plan(const Eigen::Vector2d& start, const Eigen::Vector2d& go
     }
     case PlannerKind::kPrmStar:
       planner = std::make_shared<og::PRMstar>(si);
+      break;
+    case PlannerKind::kLazyPrmStar:
+      // PRM* with lazy collision checking, asymptotically optimal like it, and
+      // built in the calling thread: the repeatable PRM*.
+      planner = std::make_shared<og::LazyPRMstar>(si);
       break;
   }
   planner->setProblemDefinition(pdef);

@@ -22,7 +22,10 @@
 
 namespace futureloc::sim {
 
-enum class PlannerKind { kRrtConnect, kRrtStar, kPrmStar };
+// kPrmStar builds its roadmap in a second thread against the clock, so its
+// paths do not repeat; kLazyPrmStar (lazy collision checking, in the calling
+// thread) is the repeatable PRM*.
+enum class PlannerKind { kRrtConnect, kRrtStar, kPrmStar, kLazyPrmStar };
 std::string_view PlannerName(PlannerKind kind);
 std::optional<PlannerKind> ParsePlanner(std::string_view name);
 

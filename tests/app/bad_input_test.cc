@@ -55,5 +55,51 @@ TEST(BadInputSweep, SimulateOnASceneWithoutWalkableGround) {
   EXPECT_FALSE(std::filesystem::exists(dir / "ep.json"));
 }
 
+// Corpora, training sets, models and reports: each entry point on broken files.
+TEST(BadInputSweep, CorpusTrainPredictEvalAndStressOnMalformedFiles) {
+  const auto dir = testing::ScratchDir();
+  std::filesystem::create_directories(dir / "bad_corpus");
+  testing::WriteTextFile(dir / "bad_corpus" / "corpus.json", "{\"format\": \"futureloc-corpus\", \"version\": 1, \"config\": 7}");
+  std::filesystem::create_directories(dir / "bad_manifest");
+  testing::WriteTextFile(dir / "bad_manifest" / "manifest.jsonl", "{\"frame\": 1}\nnot json\n");
+  testing::WriteTextFile(dir / "model.flm", std::string("\x89" "FLMODL\n", 8) + std::string(64, '\0'));
+  testing::WriteTextFile(dir / "cam.json", R"({"width": 64, "height": 48, "fx": 50, "fy": 50, "cx": 32, "cy": 24})");
+  testing::WriteTextFile(dir / "depth.png", "\x89PNG\r\n\x1a\n broken");
+  struct Case {
+    std::vector<std::string> args;
+    std::string names;  // the file the message must name
+    std::filesystem::path must_not_exist;
+  };
+  const std::vector<Case> cases = {
+      {{"corpus", "verify", (dir / "bad_corpus").string()}, (dir / "bad_corpus" / "corpus.json").string(), {}},
+      {{"corpus", "index", (dir / "bad_corpus").string()}, (dir / "bad_corpus" / "corpus.json").string(),
+       dir / "bad_corpus" / "manifest.jsonl"},
+      {{"eval", "--corpus", (dir / "bad_corpus").string(), "-o", (dir / "report").string()}, "bad_corpus", dir / "report"},
+      {{"eval", "--corpus", (dir / "missing").string(), "-o", (dir / "report").string()}, "missing", dir / "report"},
+      {{"train", "--corpus", (dir / "bad_manifest").string(), "-o", (dir / "m.flm").string()},
+       (dir / "bad_manifest" / "manifest.jsonl").string(), dir / "m.flm"},
+      {{"predict", "--model", (dir / "model.flm").string(), "--depth", (dir / "depth.png").string(), "--intrinsics",
+        (dir / "cam.json").string(), "-o", (dir / "pred").string()},
+       (dir / "model.flm").string(), dir / "pred" / "prediction.json"},
+      {{"stress", "--model", (dir / "model.flm").string(), "-o", (dir / "stress").string()}, (dir / "model.flm").string(),
+       dir / "stress" / "stress.md"},
+      {{"corpus", "merge", (dir / "bad_corpus").string(), "-o", (dir / "merged").string()},
+       (dir / "bad_corpus" / "corpus.json").string(), dir / "merged" / "corpus.json"},
+  };
+  for (const Case& c : cases) {
+    const auto result = testing::RunFutureloc(c.args);
+    std::string command;
+    for (const std::string& a : c.args) command += a + " ";
+    EXPECT_FALSE(result.signaled) << command << "died with signal " << result.signal;
+    EXPECT_EQ(result.exit_code, 1) << command << ": " << result.err;
+    const auto lines = testing::Lines(result.err);
+    ASSERT_EQ(lines.size(), 1u) << command << ": " << result.err;
+    EXPECT_NE(lines[0].find(c.names), std::string::npos) << command << ": " << lines[0];
+    if (!c.must_not_exist.empty()) {
+      EXPECT_FALSE(std::filesystem::exists(c.must_not_exist)) << command;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace futureloc

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/random.h"
 #include "tests/test_utility/test_utility.h"
 
 namespace futureloc {
@@ -58,16 +59,20 @@ TEST(Generate, UninterruptedRunWritesACompleteCorpus) {
   EXPECT_EQ(testing::Lines(files.at("manifest.jsonl")).size(), 20u);
 }
 
-TEST(Generate, KilledRepeatedlyAndResumedEqualsAnUninterruptedRun) {
+TEST(Generate, TwentyKillsInARowAndResumesEqualAnUninterruptedRun) {
   const fs::path dir = testing::ScratchDir();
   const std::string config = WriteConfig(dir).string(), out = (dir / "c").string();
+  // SIGKILL at 20 points spread over a run (seeded: the same points every
+  // time), alternating one and two workers; each run resumes the last.
+  Rng rng(20);
   int killed = 0;
-  for (const double seconds : {0.15, 0.5, 0.9, 1.4, 2.0, 2.7}) {
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const double seconds = rng.Uniform(0.05, 1.0);
     const CommandResult r = testing::RunFuturelocAndSignal(
-        {"generate", "--config", config, "-o", out, "--resume", "-j", killed % 2 ? "2" : "1"}, {}, seconds, SIGKILL);
+        {"generate", "--config", config, "-o", out, "--resume", "-j", attempt % 2 ? "2" : "1"}, {}, seconds, SIGKILL);
     killed += r.signaled && r.signal == SIGKILL;
   }
-  EXPECT_GE(killed, 3);  // most runs died part way
+  EXPECT_GE(killed, 15);  // nearly every run died part way
   const CommandResult finish = testing::RunFutureloc({"generate", "--config", config, "-o", out, "--resume"});
   ASSERT_EQ(finish.exit_code, 0) << finish.err;
   EXPECT_EQ(Files(out), Reference());

@@ -12,3 +12,12 @@ if(SYSTEM_PYTHON3)
 endif()
 futureloc_add_test(eval metrics DEPS ${EVAL_TEST_DEPS})
 futureloc_add_test(eval evaluation DEPS ${EVAL_TEST_DEPS})
+
+# The fuzzers' kept inputs, replayed through the harness code in this build too.
+set(FUZZ_DIR ${PROJECT_SOURCE_DIR}/tests/fuzz)
+futureloc_add_test(eval fuzz_regressions DEPS ${EVAL_TEST_DEPS}
+  SOURCES ${FUZZ_DIR}/fuzz_mesh.cc ${FUZZ_DIR}/fuzz_image.cc ${FUZZ_DIR}/fuzz_text.cc ${FUZZ_DIR}/fuzz_model.cc)
+set_source_files_properties(${FUZZ_DIR}/fuzz_mesh.cc PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=FuzzMesh)
+set_source_files_properties(${FUZZ_DIR}/fuzz_image.cc PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=FuzzImage)
+set_source_files_properties(${FUZZ_DIR}/fuzz_text.cc PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=FuzzText)
+set_source_files_properties(${FUZZ_DIR}/fuzz_model.cc PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=FuzzModel)

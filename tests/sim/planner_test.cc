@@ -50,7 +50,7 @@ void ExpectCollisionFree(const World& w, const std::vector<Eigen::Vector2d>& pat
 
 TEST(Planner, GoesRoundTheWallWithAFreePath) {
   const World w(Obstacles());
-  for (PlannerKind kind : {PlannerKind::kRrtConnect, PlannerKind::kRrtStar, PlannerKind::kPrmStar}) {
+  for (PlannerKind kind : {PlannerKind::kRrtConnect, PlannerKind::kRrtStar, PlannerKind::kPrmStar, PlannerKind::kLazyPrmStar}) {
     PlanOptions options;
     options.planner = kind;
     options.seed = 5;
@@ -98,7 +98,7 @@ TEST(Planner, SameSeedSamePathWhateverRanBefore) {
     const auto a = w.map->Sample(rng, w.map->largest_component()), b = w.map->Sample(rng, w.map->largest_component());
     if (a && b && (*a - *b).norm() > 8.0) queries.push_back({*a, *b});
   }
-  for (PlannerKind kind : {PlannerKind::kRrtConnect, PlannerKind::kRrtStar}) {
+  for (PlannerKind kind : {PlannerKind::kRrtConnect, PlannerKind::kRrtStar, PlannerKind::kLazyPrmStar}) {
     PlanOptions options;
     options.planner = kind;
     options.seed = 21;

@@ -1,0 +1,47 @@
+// Shared by the libFuzzer harnesses (docs/reliability.md): every reader of
+// outside data must either accept an input or throw futureloc::Error (an
+// InputError naming the source); anything else (a crash, a sanitizer report,
+// another exception type) is a bug.
+#pragma once
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+#include "core/error.h"
+#include "core/file_io.h"
+
+namespace futureloc::fuzz {
+
+// Readers that take a path get the input through a file in a private directory.
+inline std::filesystem::path InputFile(const std::string& extension, const uint8_t* data, size_t size) {
+  static const std::filesystem::path dir = [] {
+    const std::filesystem::path d = std::filesystem::temp_directory_path() / ("futureloc-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  const std::filesystem::path path = dir / ("input" + extension);
+  AtomicWriteFile(path, std::string(reinterpret_cast<const char*>(data), size), Durability::kRenameOnly);
+  return path;
+}
+
+// Runs `body`; only futureloc::Error may escape it.
+template <typename Body>
+void Expect(Body&& body) {
+  try {
+    body();
+  } catch (const Error&) {
+    // a clear refusal: the contract
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "unexpected exception type: %s\n", e.what());
+    std::abort();
+  }
+}
+
+}  // namespace futureloc::fuzz

@@ -1,0 +1,125 @@
+// Writes the fuzzers' seed corpora, made by the project itself:
+//   make_fuzz_seeds DIR   ->  DIR/fuzz_mesh/, DIR/fuzz_image/, DIR/fuzz_text/, DIR/fuzz_model/
+// Each seed starts with the selector byte its harness reads first.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "core/camera.h"
+#include "core/camera_io.h"
+#include "core/file_io.h"
+#include "core/image_io.h"
+#include "core/npy.h"
+#include "core/random.h"
+#include "eval/corpus_config.h"
+#include "predictor/model.h"
+#include "scenes/scene_io.h"
+#include "sim/collision_world.h"
+#include "sim/episode.h"
+#include "sim/walkable_map.h"
+#include "tests/test_utility/synthetic_scenes.h"
+
+namespace fs = std::filesystem;
+using namespace futureloc;
+
+namespace {
+
+void Seed(const fs::path& dir, const std::string& name, char selector, const std::string& bytes, bool with_selector = true) {
+  fs::create_directories(dir);
+  AtomicWriteFile(dir / name, with_selector ? std::string(1, selector) + bytes : bytes, Durability::kRenameOnly);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_fuzz_seeds DIR\n");
+    return 2;
+  }
+  const fs::path root(argv[1]);
+  const fs::path tmp = root / "tmp";
+  fs::create_directories(tmp);
+
+  // Meshes: a constructed scene as glb, and small text formats.
+  scenes::SceneBuilder builder = testing::FlatGroundBuilder(4.0f);
+  testing::AddBoxObject(builder, scenes::PartLabel::kObstacle, {1.0f, 0.0f, 1.0f}, {0.5f, 1.0f, 0.5f});
+  const scenes::Scene scene = std::move(builder).Finish();
+  scenes::SaveScene(scene, tmp / "scene.glb");
+  Seed(root / "fuzz_mesh", "scene.glb", 1, ReadFileBytes(tmp / "scene.glb", 1u << 26));
+  Seed(root / "fuzz_mesh", "quad.obj", 0, "o Floor\nv -2 0 -2\nv -2 0 2\nv 2 0 2\nv 2 0 -2\nf 1 2 3\nf 1 3 4\n");
+  Seed(root / "fuzz_mesh", "quad.ply", 3,
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 0 1\n3 0 1 2\n");
+  Seed(root / "fuzz_mesh", "tri.stl", 4,
+       "solid t\nfacet normal 0 1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\nendfacet\nendsolid t\n");
+
+  // Images.
+  ImageRgb8 rgb(8, 6, 3, 0);
+  for (size_t i = 0; i < rgb.size(); ++i) rgb.data()[i] = static_cast<uint8_t>(i * 7);
+  Image<uint16_t> depth_mm(64, 48, 1, 0);
+  for (size_t i = 0; i < depth_mm.size(); ++i) depth_mm.data()[i] = static_cast<uint16_t>(1000 + i);
+  Image<float> depth_m(64, 48, 1, 2.5f);
+  Seed(root / "fuzz_image", "rgb.png", 0, EncodePng(rgb));
+  Seed(root / "fuzz_image", "gray16.png", 1, EncodePng(depth_mm));
+  Seed(root / "fuzz_image", "float.npy", 2, EncodeNpy(ToNpy(depth_m)));
+  Seed(root / "fuzz_image", "depth.png", 3, EncodePng(depth_mm));
+  Seed(root / "fuzz_image", "depth.npy", 4, EncodeNpy(ToNpy(depth_m)));
+
+  // Text formats.
+  const PinholeCamera camera = PinholeCamera::FromHorizontalFov(640, 480, 90.0);
+  Seed(root / "fuzz_text", "intrinsics.json", 0, IntrinsicsToJson(camera).dump());
+  Seed(root / "fuzz_text", "calibration.yaml", 1,
+       "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+       "   dt: d\n   data: [ 320., 0., 319.5, 0., 320., 239.5, 0., 0., 1. ]\n");
+  Seed(root / "fuzz_text", "calibration.xml", 2,
+       "<?xml version=\"1.0\"?>\n<opencv_storage>\n<image_width>640</image_width>\n<image_height>480</image_height>\n"
+       "<camera_matrix type_id=\"opencv-matrix\"><rows>3</rows><cols>3</cols><dt>d</dt>\n"
+       "<data>320. 0. 319.5 0. 320. 239.5 0. 0. 1.</data></camera_matrix>\n</opencv_storage>\n");
+  Seed(root / "fuzz_text", "corpus.yaml", 3, "seed: 7\nscenes: {mall: 2, street: 1}\nwalkers_per_scene: 2\nmode: features\n");
+  Seed(root / "fuzz_text", "corpus.json", 4, eval::CorpusPreset("demo").ToJson().dump());
+  nlohmann::json future = nlohmann::json::array();
+  for (int i = 1; i <= 30; ++i) future.push_back({0.0, 0.0, 0.5 * i});
+  const nlohmann::json record = {{"frame", 3},
+                                 {"depth", "episodes/a/000003_depth_stereo_mm.png"},
+                                 {"depth_scale", 0.001},
+                                 {"egospace_stereo", "episodes/a/000003_egospace_stereo.npy"},
+                                 {"intrinsics", IntrinsicsToJson(camera)},
+                                 {"world_from_camera", RigidToJson(Rigid3::Identity())},
+                                 {"future_rate_hz", 2.0},
+                                 {"future_world", future},
+                                 {"ground_plane_camera", {{"normal", {0.0, -1.0, 0.0}}, {"eye_height", 1.6}}},
+                                 {"ground_plane_stereo", nullptr}};
+  Seed(root / "fuzz_text", "record.json", 5, record.dump());
+  {
+    const sim::CollisionWorld world(scene);
+    const sim::WalkableMap map(scene, world);
+    sim::EpisodeOptions options;
+    options.duration_s = 2.0;
+    options.rate_hz = 5.0;
+    options.crowd = 1;
+    Seed(root / "fuzz_text", "episode.json", 6, sim::EpisodeToJson(sim::SimulateEpisode(scene, world, map, options)));
+  }
+
+  // A small model.
+  predictor::ModelOptions model_options;
+  model_options.projection_dims = 8;
+  std::vector<predictor::TrainingSample> samples;
+  Rng rng(5);
+  for (int i = 0; i < 24; ++i) {
+    predictor::TrainingSample s;
+    for (int c = 0; c < model_options.egospace.Cells(); ++c) s.egospace.push_back(static_cast<float>(rng.Uniform(0.0, 2.0)));
+    s.trajectory = Eigen::VectorXd(60);
+    for (int p = 0; p < 30; ++p) {
+      s.trajectory(2 * p) = rng.Normal(0.0, 0.3) * p * 0.1;
+      s.trajectory(2 * p + 1) = (p + 1) * 0.5 * rng.Uniform(0.8, 1.4);
+    }
+    s.pitch = rng.Uniform(0.0, 0.5);
+    s.id = static_cast<uint64_t>(i);
+    samples.push_back(s);
+  }
+  predictor::Model::Train(samples, model_options).Save(tmp / "model.flm");
+  Seed(root / "fuzz_model", "model.flm", 0, ReadFileBytes(tmp / "model.flm", 1u << 26), false);
+  fs::remove_all(tmp);
+  std::printf("seeds in %s\n", root.c_str());
+  return 0;
+}
