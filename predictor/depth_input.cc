@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -149,6 +151,92 @@ DepthImage LoadDepth(const std::filesystem::path& path, const PinholeCamera& cam
   return depth;
 }
 
+namespace {
+
+// OpenCV's calibration YAML read with yaml-cpp: OpenCV 4.6's own YAML parser
+// crashed (a null dereference inside cv::FileStorage) on a malformed file
+// found by fuzz_text, so YAML never reaches it. The format: a "%YAML:1.0"
+// line, then camera_matrix (or cameraMatrix, K, M1, K1) as
+// !!opencv-matrix {rows, cols, dt, data}, image_width and image_height (or
+// imageSize [w, h]), optional distortion coefficients.
+PinholeCamera IntrinsicsFromOpenCvYaml(const std::string& bytes, const std::string& source) {
+  std::string text;  // without directives: OpenCV's "%YAML:1.0" is not YAML 1.2
+  size_t start = 0;
+  while (start < bytes.size()) {
+    size_t end = bytes.find('\n', start);
+    if (end == std::string::npos) end = bytes.size();
+    if (bytes[start] != '%') text.append(bytes, start, end - start).append("\n");
+    start = end + 1;
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, fmt::format("not valid YAML (line {}: {})", e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) throw InputError(source, "a calibration file must be a YAML mapping");
+  try {
+    const auto matrix = [&](const YAML::Node& node, const char* key, size_t max_elements) {
+      if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] || !node["data"].IsSequence())
+        throw InputError(source, fmt::format("'{}' is not an opencv-matrix with rows, cols and data", key));
+      const long rows = node["rows"].as<long>(), cols = node["cols"].as<long>();
+      if (rows < 1 || cols < 1 || static_cast<size_t>(rows) * static_cast<size_t>(cols) > max_elements ||
+          node["data"].size() != static_cast<size_t>(rows * cols))
+        throw InputError(source, fmt::format("'{}' claims a size that no calibration matrix has", key));
+      std::vector<double> values;
+      for (const YAML::Node& v : node["data"]) values.push_back(v.as<double>());
+      return std::make_pair(std::make_pair(rows, cols), values);
+    };
+    std::optional<std::pair<std::pair<long, long>, std::vector<double>>> k;
+    for (const char* key : {"camera_matrix", "cameraMatrix", "K", "M1", "K1"})
+      if (root[key]) {
+        k = matrix(root[key], key, 9);
+        break;
+      }
+    if (!k) throw InputError(source, "no camera_matrix (or cameraMatrix, K) matrix");
+    if (k->first.first != 3 || k->first.second != 3)
+      throw InputError(source, fmt::format("the camera matrix is {}x{}, not 3x3", k->first.first, k->first.second));
+    const std::vector<double>& m = k->second;
+    PinholeCamera camera;
+    camera.fx = m[0];
+    camera.fy = m[4];
+    camera.cx = m[2];
+    camera.cy = m[5];
+    if (std::abs(m[1]) > 1e-9 * std::abs(camera.fx) || m[3] != 0.0 || m[6] != 0.0 || m[7] != 0.0 || m[8] != 1.0)
+      throw InputError(source, "the camera matrix has skew or is not of the form [fx 0 cx; 0 fy cy; 0 0 1]");
+    long width = 0, height = 0;
+    if (root["image_width"] && root["image_height"]) {
+      width = root["image_width"].as<long>();
+      height = root["image_height"].as<long>();
+    } else {
+      for (const char* key : {"imageSize", "image_size"})
+        if (root[key] && root[key].IsSequence() && root[key].size() == 2) {
+          width = root[key][0].as<long>();
+          height = root[key][1].as<long>();
+          break;
+        }
+    }
+    if (width <= 0 || height <= 0 || width > 1 << 20 || height > 1 << 20)
+      throw InputError(source, "no image size (image_width and image_height, or imageSize [w, h])");
+    camera.width = static_cast<int>(width);
+    camera.height = static_cast<int>(height);
+    for (const char* key : {"distortion_coefficients", "distCoeffs", "D", "D1"})
+      if (root[key]) {
+        double norm = 0.0;
+        for (double v : matrix(root[key], key, 16).second) norm += v * v;
+        if (norm > 1e-18)
+          LogWarning("{}: nonzero distortion coefficients: futureloc assumes undistorted, rectified images", source);
+        break;
+      }
+    camera.Check(source);
+    return camera;
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, fmt::format("a calibration value has the wrong type ({})", e.msg));
+  }
+}
+
+}  // namespace
+
 PinholeCamera LoadIntrinsics(const std::filesystem::path& path) {
   const std::string source = path.string();
   const std::string extension = Lower(path.extension().string());
@@ -164,6 +252,7 @@ PinholeCamera LoadIntrinsics(const std::filesystem::path& path) {
   }
   if (extension != ".yaml" && extension != ".yml" && extension != ".xml")
     throw InputError(source, fmt::format("unknown intrinsics format '{}' (expected .json, .yaml, .yml or .xml)", extension));
+  if (extension != ".xml") return IntrinsicsFromOpenCvYaml(bytes, source);
   PinholeCamera camera;
   try {
     cv::FileStorage storage(bytes, cv::FileStorage::READ | cv::FileStorage::MEMORY);
