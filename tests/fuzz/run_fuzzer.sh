@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs one harness: first every kept regression input once, then fuzzing for
-# FUTURELOC_FUZZ_SECONDS (default 20) from the seeds. A crash leaves its input
+# FUTURELOC_FUZZ_SECONDS (default 20) from the seeds, with libFuzzer's random
+# seed FUTURELOC_FUZZ_SEED (default 1, so that CI explores the same inputs on
+# every run; give another for a longer hunt). A crash leaves its input
 # as crash-* in the working directory: fix the bug, then keep the input in
 # tests/fuzz/regressions/<harness>/.
 #   run_fuzzer.sh HARNESS SEEDS_DIR REGRESSIONS_DIR
@@ -13,4 +15,5 @@ fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cp -r "$seeds"/. "$work"/
-"$harness" -max_total_time="${FUTURELOC_FUZZ_SECONDS:-20}" -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 "$work"
+"$harness" -seed="${FUTURELOC_FUZZ_SEED:-1}" -max_total_time="${FUTURELOC_FUZZ_SECONDS:-20}" -rss_limit_mb=2048 \
+  -timeout=20 -print_final_stats=1 "$work"
