@@ -105,17 +105,26 @@ std::string EncodeMap(const std::vector<float>& values, int rows, int columns) {
 
 // True when a frame record parses and every file it lists has its size and
 // checksum (files written without fsync may not have survived a power cut).
+// What is wrong with one file a record lists ("" when its size and checksum
+// match); `bytes_read` counts what was read.
+std::string TrackedFileProblem(const fs::path& file, const nlohmann::json& entry, uint64_t* bytes_read = nullptr) {
+  std::error_code error;
+  if (!fs::is_regular_file(file, error)) return "missing";
+  const std::string bytes = ReadFileBytes(file, size_t{1} << 31, true);
+  if (bytes_read) *bytes_read += bytes.size();
+  const uint64_t expected = entry.value("bytes", uint64_t{0});
+  if (bytes.size() != expected) return fmt::format("{} bytes, the manifest says {}", bytes.size(), expected);
+  if (Hex64(Checksum64(bytes)) != entry.value("xxh3", std::string())) return "checksum mismatch (damaged or modified)";
+  return "";
+}
+
 bool FrameFilesIntact(const fs::path& root, const std::string& record_text) {
   const nlohmann::json record = nlohmann::json::parse(record_text, nullptr, false);
   if (record.is_discarded() || !record.is_object() || !record.contains("files") || !record["files"].is_object() ||
       record_text.empty() || record_text.back() != '\n')
     return false;
-  std::error_code error;
-  for (const auto& [key, entry] : record["files"].items()) {
-    const fs::path file = root / entry.value("path", std::string());
-    if (!fs::is_regular_file(file, error) || fs::file_size(file, error) != entry.value("bytes", uint64_t{0})) return false;
-    if (Hex64(Checksum64(ReadFileBytes(file, size_t{1} << 31, true))) != entry.value("xxh3", std::string())) return false;
-  }
+  for (const auto& [key, entry] : record["files"].items())
+    if (!TrackedFileProblem(root / entry.value("path", std::string()), entry).empty()) return false;
   return true;
 }
 
@@ -527,16 +536,8 @@ VerifyReport VerifyCorpus(const fs::path& root) {
       for (const auto& [key, entry] : line["files"].items()) {
         const fs::path file = root / entry.value("path", std::string());
         ++report.files;
-        if (!fs::is_regular_file(file, error)) {
-          problem(file, "missing");
-          continue;
-        }
-        const std::string bytes = ReadFileBytes(file, size_t{1} << 31, true);
-        report.bytes += bytes.size();
-        if (bytes.size() != entry.value("bytes", uint64_t{0}))
-          problem(file, fmt::format("{} bytes, the manifest says {}", bytes.size(), entry.value("bytes", uint64_t{0})));
-        else if (Hex64(Checksum64(bytes)) != entry.value("xxh3", std::string()))
-          problem(file, "checksum mismatch (damaged or modified)");
+        const std::string what = TrackedFileProblem(file, entry, &report.bytes);
+        if (!what.empty()) problem(file, what);
       }
     }
   }

@@ -21,6 +21,7 @@
 #include "eval/corpus.h"
 #include "eval/occlusion_labels.h"
 #include "eval/training_set.h"
+#include "predictor/depth_input.h"
 #include "predictor/discovery.h"
 #include "predictor/figures.h"
 #include "predictor/ground_plane.h"
@@ -128,12 +129,8 @@ View ViewOf(const fs::path& corpus, const Frame& f, const std::string& source, c
     v.frame = predictor::EgoFrame::FromGroundPlane(*plane);
     v.map = LoadMap(corpus / f.record.at("egospace_stereo").get<std::string>());
     v.ok = true;
-    if (keep_depth && f.record.contains("depth")) {
-      const Image<uint16_t> mm = DecodePngGray16(ReadFileBytes(corpus / f.record["depth"].get<std::string>(), 1u << 28),
-                                                 f.record["depth"].get<std::string>());
-      v.depth = DepthImage(mm.width(), mm.height(), 1, 0.0f);
-      for (size_t i = 0; i < mm.size(); ++i) v.depth.data()[i] = static_cast<float>(mm.data()[i]) * 0.001f;
-    }
+    if (keep_depth && f.record.contains("depth"))
+      v.depth = predictor::LoadDepth(corpus / f.record["depth"].get<std::string>(), f.camera, predictor::DepthInputOptions());
   } else {  // "dp": the paper's matcher on the stored pair
     const ImageRgb8 left = ReadPngRgb8(corpus / f.record.at("left").get<std::string>());
     const ImageRgb8 right = ReadPngRgb8(corpus / f.record.at("right").get<std::string>());
@@ -569,15 +566,11 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
       const ImageRgb8 left = ReadPngRgb8(corpus / f.record.at("left").get<std::string>());
       panel.image_with_truth = left;
       DrawPathByTime(panel.image_with_truth, f.camera, f.true_frame, f.truth);
-      if (!v.depth.empty()) {
-        panel.depth = ColorizeDepth(v.depth, 20.0f);
-      } else {
-        const Image<uint16_t> mm =
-            DecodePngGray16(ReadFileBytes(corpus / f.record.at("depth_exact").get<std::string>(), 1u << 28), "depth");
-        DepthImage depth(mm.width(), mm.height(), 1, 0.0f);
-        for (size_t k = 0; k < mm.size(); ++k) depth.data()[k] = static_cast<float>(mm.data()[k]) * 0.001f;
-        panel.depth = ColorizeDepth(depth, 20.0f);
-      }
+      panel.depth = ColorizeDepth(
+          v.depth.empty() ? predictor::LoadDepth(corpus / f.record.at("depth_exact").get<std::string>(), f.camera,
+                                                 predictor::DepthInputOptions())
+                          : v.depth,
+          20.0f);
       std::vector<predictor::Trajectory2d> paths;
       for (const predictor::PredictedTrajectory& t : p.trajectories) paths.push_back(t.points);
       const Path2d truth_in_estimate = ToFrame(f.truth, f.true_frame, v.frame);

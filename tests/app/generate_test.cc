@@ -27,15 +27,8 @@ fs::path WriteConfig(const fs::path& dir) {
   return path;
 }
 
-std::map<std::string, std::string> Files(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string relative = fs::relative(entry.path(), root).generic_string();
-    if (relative.rfind("shards/", 0) != 0) files[relative] = testing::ReadTextFile(entry.path());
-  }
-  return files;
-}
+// Every file under root except the shard summaries (timings), by relative path.
+std::map<std::string, std::string> Files(const fs::path& root) { return testing::FilesUnder(root, "shards/"); }
 
 const std::map<std::string, std::string>& Reference() {
   static const std::map<std::string, std::string> files = [] {

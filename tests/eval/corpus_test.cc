@@ -43,16 +43,7 @@ void Generate(const CorpusConfig& config, const fs::path& root, int shard = 0, i
 }
 
 // Every file under root except the shard summaries (timings), by relative path.
-std::map<std::string, std::string> Files(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string relative = fs::relative(entry.path(), root).generic_string();
-    if (relative.rfind("shards/", 0) == 0) continue;
-    files[relative] = testing::ReadTextFile(entry.path());
-  }
-  return files;
-}
+std::map<std::string, std::string> Files(const fs::path& root) { return testing::FilesUnder(root, "shards/"); }
 
 const fs::path& SmallCorpus() {
   static const fs::path root = [] {

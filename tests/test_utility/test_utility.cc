@@ -111,6 +111,16 @@ CommandResult RunFuturelocAndSignal(const std::vector<std::string>& args, const 
   return result;
 }
 
+std::map<std::string, std::string> FilesUnder(const fs::path& root, const std::string& skip_prefix) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string relative = fs::relative(entry.path(), root).generic_string();
+    if (skip_prefix.empty() || relative.rfind(skip_prefix, 0) != 0) files[relative] = ReadTextFile(entry.path());
+  }
+  return files;
+}
+
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
   std::stringstream stream(text);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ CommandResult RunFutureloc(const std::vector<std::string>& args, const std::vect
 // seconds unless the program has exited by then.
 CommandResult RunFuturelocAndSignal(const std::vector<std::string>& args, const std::vector<std::string>& extra_env,
                                     double signal_after_s, int signal_number);
+
+// Every file under `root` by relative path (generic form) with its bytes,
+// leaving out those whose path starts with `skip_prefix` (e.g. "shards/").
+std::map<std::string, std::string> FilesUnder(const std::filesystem::path& root, const std::string& skip_prefix = "");
 
 // The lines of `text`, without empty ones.
 std::vector<std::string> Lines(const std::string& text);
