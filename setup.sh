@@ -3,15 +3,17 @@
 # apt-get, as root or through sudo), builds in Release, then runs a job.
 #
 #   ./setup.sh demo     install, build, run the main job on the built-in default
-#   ./setup.sh test     install, build, run the whole test suite, then the check below
-#   ./setup.sh check    the second build (clang, ASan + UBSan, fuzzers) and its runs
+#   ./setup.sh test     install, build, run the whole test suite, then check and lint below
+#   ./setup.sh check    the second build (clang, ASan + UBSan + leaks, fuzzers) and its runs
+#   ./setup.sh lint     cppcheck and clang-tidy on the project's code (tests/lint/run.sh)
 #   ./setup.sh build    install and build only
 #   ./setup.sh bench    install, build, run the benchmarks (bench/run_benchmarks.sh)
 #
 # Safe to rerun: packages already present are not reinstalled and the build
 # is incremental. Environment: BUILD_DIR (default build), JOBS (default: all
 # cores), DEMO_DIR (default futureloc-demo), CHECK_BUILD_DIR (default
-# build-check), FUTURELOC_FUZZ_SECONDS (default 20 per fuzzer).
+# build-check), FUTURELOC_FUZZ_SECONDS (default 20 per fuzzer),
+# FUTURELOC_LINT_SCOPE (sources or everything; default sources).
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -33,6 +35,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # the sanitizer and fuzzing build (./setup.sh check): clang, libFuzzer
   clang libclang-rt-14-dev
+  # static checks (./setup.sh lint)
+  clang-tidy cppcheck
   # the corpus read without futureloc (tests/eval/read_corpus.py)
   python3-numpy python3-pandas python3-opencv python3-xxhash
 )
@@ -69,22 +73,33 @@ export LP_NUM_THREADS="${LP_NUM_THREADS:-1}"
 # runs the library tests (core, predictor, scenes, render, sim, eval) except
 # eval/evaluation (2.3 minutes under ASan, for CI's time) and render/golden
 # (its images were committed from the GCC build, and clang's floating point
-# places procedural props differently); the command-line tests (app/*,
-# regression/*) run in the first build only. Then every fuzzer for
-# FUTURELOC_FUZZ_SECONDS (20) each.
+# places procedural props differently), and of the command-line tests
+# app/bad_input and app/numerical_faults (every entry point on bad input,
+# with the sanitized program). The others run in the first build only:
+# app/cli and app/generate for time (the demo, 20 kills), app/memory because
+# ASan's shadow memory is not the program's, app/predictor_commands and
+# regression/* because their synthetic data differ under clang. Then every
+# fuzzer for FUTURELOC_FUZZ_SECONDS (20) each.
 check_dir="${CHECK_BUILD_DIR:-build-check}"
 run_check() {
   echo "setup: building in ${check_dir} (clang, ASan + UBSan, fuzzers)" >&2
   CC=clang CXX=clang++ cmake -S . -B "$check_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DFUTURELOC_SANITIZE=ON -DFUTURELOC_FUZZ=ON -DFUTURELOC_BUILD_BENCH=OFF >&2
   cmake --build "$check_dir" -j "$jobs" >&2
-  # Leak checking is off: llvmpipe's and fontconfig's process-lifetime
-  # allocations are reported as leaks at exit.
-  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}"
+  # Leaks are errors, except those inside the libraries listed (with the
+  # reason) in tests/sanitizers/lsan.supp.
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+  export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$(pwd)/tests/sanitizers/lsan.supp:print_suppressions=0}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
   ctest --test-dir "$check_dir" -j "$jobs" --output-on-failure -LE fuzz \
-    -E '^(app/.*|regression/.*|eval/evaluation|render/golden)$'
+    -E '^(app/(cli|generate|memory|predictor_commands)|regression/.*|eval/evaluation|render/golden)$'
   ctest --test-dir "$check_dir" -j "$jobs" --output-on-failure -L fuzz
+}
+
+# Static checks: cppcheck on everything, clang-tidy on the library and
+# program sources (FUTURELOC_LINT_SCOPE=everything adds tests and benchmarks).
+run_lint() {
+  tests/lint/run.sh "$build_dir" all "${FUTURELOC_LINT_SCOPE:-sources}"
 }
 
 case "$job" in
@@ -94,9 +109,13 @@ case "$job" in
   test)
     ctest --test-dir "$build_dir" -j "$jobs" --output-on-failure
     run_check
+    run_lint
     ;;
   check)
     run_check
+    ;;
+  lint)
+    run_lint
     ;;
   build)
     ;;
@@ -104,7 +123,7 @@ case "$job" in
     exec bench/run_benchmarks.sh "$build_dir"
     ;;
   *)
-    echo "setup: error: unknown job '$job' (use demo, test, check, build or bench)" >&2
+    echo "setup: error: unknown job '$job' (use demo, test, check, lint, build or bench)" >&2
     exit 2
     ;;
 esac

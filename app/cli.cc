@@ -29,6 +29,26 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
+namespace {
+
+const CLI::Validator kFiniteNumber(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (end == text.c_str()) return "";  // not a number at all: CLI11's own conversion says so
+      if (!std::isfinite(value)) return "'" + text + "' is not a finite number";
+      return "";
+    },
+    "");
+
+}  // namespace
+
+void RequireFiniteNumbers(CLI::App& app) {
+  for (CLI::Option* option : app.get_options())
+    if (option->get_type_name().rfind("FLOAT", 0) == 0) option->check(kFiniteNumber);
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) RequireFiniteNumbers(*command);
+}
+
 scenes::LoadOptions LoadFlags::ToOptions() const {
   scenes::LoadOptions options;
   options.unit_scale = unit_scale;
@@ -44,6 +64,12 @@ scenes::LoadOptions LoadFlags::ToOptions() const {
   if (indoor && outdoor) throw UsageError("--indoor and --outdoor exclude each other");
   if (indoor) options.environment = scenes::Environment::kIndoor;
   if (outdoor) options.environment = scenes::Environment::kOutdoor;
+  // Flag values are usage errors (exit 2), found before any file is read.
+  try {
+    options.Check();
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
   return options;
 }
 

@@ -26,6 +26,11 @@ void RegisterPredictorCommands(CLI::App& app, Action& action);  // stereo, egosp
 void RegisterCorpusCommands(CLI::App& app, Action& action);     // generate, corpus ...
 void RegisterEvalCommands(CLI::App& app, Action& action);       // eval, stress
 
+// Adds a check to every FLOAT option of `app` and its subcommands: NaN and
+// infinity (also "1e999", which overflows) are bad usage, refused while the
+// command line is parsed, before any file is read or written.
+void RequireFiniteNumbers(CLI::App& app);
+
 // --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
 struct LoadFlags {
   double unit_scale = 1.0;

@@ -42,7 +42,7 @@ std::vector<std::string> SplitList(const std::string& text) {
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {
-  const nlohmann::json j = nlohmann::json::parse(ReadFileBytes(path, size_t{64} << 20), nullptr, false);
+  nlohmann::json j = nlohmann::json::parse(ReadFileBytes(path, size_t{64} << 20), nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw InputError(path, "not a JSON object");
   return j;
 }

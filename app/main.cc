@@ -20,9 +20,7 @@ void PrintError(const std::string& message) {
   std::fprintf(stderr, "futureloc: error: %s\n", line.c_str());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   using namespace futureloc;
   CLI::App app{
       "futureloc: simulated egocentric stereo data and evaluation for predicting where a person will walk\n"
@@ -41,6 +39,7 @@ int main(int argc, char** argv) {
   app::RegisterCorpusCommands(app, action);
   app::RegisterEvalCommands(app, action);
   app::RegisterVersionCommand(app, action);
+  app::RequireFiniteNumbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -74,6 +73,19 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& e) {
     PrintError(std::string("internal error: ") + e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Run handles every error; this is for what escapes it (e.g. out of memory
+  // while building the command line), so that no exception ends the process.
+  try {
+    return Run(argc, argv);
+  } catch (...) {
+    PrintError("internal error while starting");
     return 1;
   }
 }

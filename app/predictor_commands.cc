@@ -1,6 +1,8 @@
 // The paper's method on the command line: futureloc stereo, egospace, train
 // and predict. These need no scene, renderer or simulation: they run on any
 // camera's depth or stereo pair.
+#include <malloc.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +29,11 @@
 
 namespace futureloc::app {
 namespace {
+
+// glibc keeps freed small blocks in its heap; malloc_trim hands the whole
+// pages among them back to the system, so that the next large allocation
+// (the encoded model file) does not add to the peak.
+void ReleaseFreedMemory() { malloc_trim(0); }
 
 namespace fs = std::filesystem;
 using predictor::EgoFrame;
@@ -313,14 +320,21 @@ void RunTrain(const TrainFlags& f) {
   build.use_depth = f.from_depth;
   build.threads = f.threads;
   PrepareOutputFile(f.output);
-  const std::vector<eval::TrainingRecord> records = eval::ReadTrainingManifest(f.corpus);
-  LogInfo("{}: {} records; computing EgoSpace maps on {} threads", f.corpus, records.size(), f.threads);
+  // Memory (docs/reliability.md): the records are freed once the samples are
+  // built, and the samples once the model is, before it is encoded.
   eval::SampleBuildReport report;
-  const std::vector<predictor::TrainingSample> samples = eval::BuildTrainingSamples(records, build, &report);
+  std::vector<predictor::TrainingSample> samples;
+  {
+    const std::vector<eval::TrainingRecord> records = eval::ReadTrainingManifest(f.corpus);
+    LogInfo("{}: {} records; computing EgoSpace maps on {} threads", f.corpus, records.size(), f.threads);
+    samples = eval::BuildTrainingSamples(records, build, &report);
+  }
   if (report.short_future) LogInfo("skipped {} records whose future is shorter than {} s", report.short_future,
                                    options.trajectory.horizon_s);
   if (report.no_ground_plane) LogWarning("skipped {} records without a ground plane", report.no_ground_plane);
   const predictor::Model model = predictor::Model::Train(samples, options);
+  std::vector<predictor::TrainingSample>().swap(samples);
+  ReleaseFreedMemory();
   model.Save(f.output);
   nlohmann::ordered_json summary;
   summary["model"] = f.output;

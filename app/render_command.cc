@@ -81,7 +81,12 @@ void RunRender(const RenderFlags& flags) {
     throw UsageError(e.what());
   }
 
-  const scenes::Scene scene = scenes::LoadScene(flags.scene, flags.load.ToOptions());
+  // Every flag is checked before the scene is read.
+  std::vector<std::vector<double>> person_flags;
+  for (const std::string& text : flags.people) person_flags.push_back(ParseNumberList(text, 3, "--person"));
+  const scenes::LoadOptions load_options = flags.load.ToOptions();
+
+  const scenes::Scene scene = scenes::LoadScene(flags.scene, load_options);
   const scenes::GroundGrid grid = scenes::RasterizeGround(scene);
   int c = 0, r = 0;
   const float x = static_cast<float>(at[0]), z = static_cast<float>(at[1]);
@@ -92,8 +97,8 @@ void RunRender(const RenderFlags& flags) {
       MakeRigid(WorldFromCameraRotation(DegToRad(flags.yaw_deg), DegToRad(flags.pitch_deg), DegToRad(flags.roll_deg)),
                 Eigen::Vector3d(at[0], ground + flags.eye_height, at[1]));
   std::vector<render::PersonInstance> people;
-  for (size_t i = 0; i < flags.people.size(); ++i) {
-    const std::vector<double> p = ParseNumberList(flags.people[i], 3, "--person");
+  for (size_t i = 0; i < person_flags.size(); ++i) {
+    const std::vector<double>& p = person_flags[i];
     render::PersonInstance person;
     float g = 0.0f;
     if (grid.CellOf(static_cast<float>(p[0]), static_cast<float>(p[1]), c, r) &&

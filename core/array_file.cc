@@ -139,10 +139,10 @@ std::string ArrayFileWriter::Encode() const {
 void ArrayFileWriter::Write(const std::filesystem::path& path) const { AtomicWriteFile(path, Encode()); }
 
 ArrayFileReader::ArrayFileReader(const std::filesystem::path& path, std::string_view magic, uint32_t version,
-                                 std::string_view format_name, size_t max_bytes) {
-  source_ = path.string();
-  mapping_ = std::make_shared<const Mapping>(path, max_bytes);
-  bytes_ = std::string_view(mapping_->data, mapping_->size);
+                                 std::string_view format_name, size_t max_bytes)
+    : mapping_(std::make_shared<const Mapping>(path, max_bytes)),
+      bytes_(mapping_->data, mapping_->size),
+      source_(path.string()) {
   Parse(magic, version, format_name);
 }
 

@@ -75,7 +75,8 @@ class ArrayFileReader {
   std::span<const float> F32View(const std::string& name, const std::vector<uint64_t>& shape) const;
 
  private:
-  ArrayFileReader() = default;
+  // nlohmann::json() is not noexcept; only FromBytes uses this constructor.
+  ArrayFileReader() = default;  // NOLINT(bugprone-exception-escape)
   void Parse(std::string_view magic, uint32_t version, std::string_view format_name);
   struct Array {
     std::string dtype;

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -63,6 +64,50 @@ std::string ReadFileBytes(const fs::path& path, size_t max_bytes, bool allow_emp
   stream.read(bytes.data(), static_cast<std::streamsize>(size));
   if (static_cast<uintmax_t>(stream.gcount()) != size) throw InputError(path.string(), "short read");
   return bytes;
+}
+
+void ForEachLine(const fs::path& path, size_t max_line_bytes,
+                 const std::function<void(std::string_view line, size_t line_number)>& line_callback) {
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (error || !fs::exists(status)) throw InputError(path.string(), "no such file");
+  if (fs::is_directory(status)) throw InputError(path.string(), "is a directory, not a file");
+  if (!fs::is_regular_file(status)) throw InputError(path.string(), "is not a regular file");
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw InputError(path.string(), "cannot open for reading: " + ErrnoText(errno));
+  constexpr size_t kChunkBytes = size_t{1} << 20;
+  std::string pending;  // the start of a line whose end is in a later chunk
+  std::vector<char> chunk(kChunkBytes);
+  size_t line_number = 0;
+  const auto too_long = [&] {
+    throw InputError(fmt::format("{}:{}", path.string(), line_number + 1),
+                     fmt::format("line longer than the limit of {} bytes", max_line_bytes));
+  };
+  while (stream) {
+    stream.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = static_cast<size_t>(stream.gcount());
+    if (got == 0) break;
+    size_t start = 0;
+    for (;;) {
+      const void* found = std::memchr(chunk.data() + start, '\n', got - start);
+      if (!found) break;
+      const size_t end = static_cast<size_t>(static_cast<const char*>(found) - chunk.data());
+      if (pending.size() + (end - start) > max_line_bytes) too_long();
+      ++line_number;
+      if (pending.empty()) {
+        line_callback(std::string_view(chunk.data() + start, end - start), line_number);
+      } else {
+        pending.append(chunk.data() + start, end - start);
+        line_callback(pending, line_number);
+        pending.clear();
+      }
+      start = end + 1;
+    }
+    if (pending.size() + (got - start) > max_line_bytes) too_long();
+    pending.append(chunk.data() + start, got - start);
+  }
+  if (stream.bad()) throw InputError(path.string(), "read error: " + ErrnoText(errno));
+  if (!pending.empty()) line_callback(pending, ++line_number);  // a last line without a newline
 }
 
 void AtomicWriteFile(const fs::path& path, std::string_view bytes, Durability durability) {

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -16,6 +17,14 @@ namespace futureloc {
 // exist, is not a regular file, is empty (unless allow_empty) or is larger
 // than max_bytes.
 std::string ReadFileBytes(const std::filesystem::path& path, size_t max_bytes, bool allow_empty = false);
+
+// Calls `line_callback(line, line_number)` for each line of a text file (the
+// newline removed; numbers from 1), reading in chunks, so that a file of any
+// size is read in constant memory. A line longer than `max_line_bytes` is an
+// InputError naming the file and the line. The same checks as ReadFileBytes
+// for a missing, special or unreadable file; an empty file has no lines.
+void ForEachLine(const std::filesystem::path& path, size_t max_line_bytes,
+                 const std::function<void(std::string_view line, size_t line_number)>& line_callback);
 
 // Writes `bytes` to `path` atomically (see above). Throws IoError.
 // kRenameOnly skips the two fsyncs: the file is still never seen partial

@@ -226,12 +226,10 @@ PngHeader ReadPngHeader(const std::string& bytes, const std::string& source) {
     case 0:
       header.channels = 1;
       break;
-    case 2:
+    case 2:  // RGB
+    case 3:  // palette, expanded to RGB
       header.channels = 3;
       break;
-    case 3:
-      header.channels = 3;
-      break;  // palette
     case 4:
       header.channels = 2;
       break;

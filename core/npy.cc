@@ -34,6 +34,8 @@ constexpr const char* DtypeOf() {
     return "<u4";
   else if constexpr (std::is_same_v<T, int32_t>)
     return "<i4";
+  else
+    static_assert(sizeof(T) == 0, "no numpy dtype for this type");
 }
 
 // Finds the value of `'key':` in a numpy header dict.
@@ -190,8 +192,12 @@ Image<float> NpyToFloatImage(const NpyArray& array, const std::string& source) {
   if (array.dtype == "<f4") {
     std::memcpy(image.data(), array.data.data(), array.data.size());
   } else if (array.dtype == "<f8") {
-    const auto* values = reinterpret_cast<const double*>(array.data.data());
-    for (size_t k = 0; k < image.size(); ++k) image.data()[k] = static_cast<float>(values[k]);
+    // Copied value by value: the bytes need not be aligned for double.
+    for (size_t k = 0; k < image.size(); ++k) {
+      double value = 0.0;
+      std::memcpy(&value, array.data.data() + k * sizeof(double), sizeof(double));
+      image.data()[k] = static_cast<float>(value);
+    }
   } else {
     throw InputError(source, fmt::format("expected float32 or float64 values, got dtype '{}'", array.dtype));
   }

@@ -38,7 +38,7 @@ class Rng {
   uint64_t NextSeed() { return NextU64(); }
 
  private:
-  uint64_t state_[4];
+  uint64_t state_[4] = {};
 };
 
 }  // namespace futureloc

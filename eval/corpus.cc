@@ -192,7 +192,7 @@ CorpusConfig ReadCorpusDirectoryConfig(const fs::path& root) {
     throw InputError(source, fmt::format("corpus format version {}; this futureloc reads version {}", j.value("version", 0),
                                          kCorpusFormatVersion));
   if (!j.contains("config")) throw InputError(source, "has no config");
-  const CorpusConfig config = CorpusConfigFromJson(j["config"], source + ": config", CorpusConfig());
+  CorpusConfig config = CorpusConfigFromJson(j["config"], source + ": config", CorpusConfig());
   if (CorpusJsonText(config) != ReadFileBytes(path, size_t{64} << 20))
     throw InputError(source, "was modified (it differs from what its config gives)");
   return config;
@@ -392,7 +392,7 @@ UnitReport UnitGenerator::Generate(const CorpusUnit& unit, const std::atomic<boo
 
     start = Clock::now();
     nlohmann::json files = nlohmann::json::object();
-    const auto path_of = [&](const std::string& suffix) { return unit_dir / (stem + "_" + suffix); };
+    const auto path_of = [&](const std::string& suffix) { return unit_dir / fmt::format("{}_{}", stem, suffix); };
     if (full) {
       files["left"] = WriteTracked(s.root, path_of("left.png"), EncodePng(frame.left, config.png_compression));
       files["right"] = WriteTracked(s.root, path_of("right.png"), EncodePng(frame.right, config.png_compression));

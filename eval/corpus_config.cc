@@ -80,7 +80,7 @@ nlohmann::json YamlToJson(const YAML::Node& node) {
     case YAML::NodeType::Scalar:
       break;
   }
-  const std::string text = node.Scalar();
+  const std::string& text = node.Scalar();
   if (node.Tag() == "!") return text;  // quoted
   if (text == "true" || text == "false") return text == "true";
   if (text.empty()) return text;
@@ -155,7 +155,7 @@ CorpusConfig CorpusConfigFromJson(const nlohmann::json& json, const std::string&
   CorpusConfig config = base;
   for (const auto& item : json.items()) {
     // Plain references: clang 14 cannot capture structured bindings in lambdas.
-    const std::string key = item.key();
+    const std::string& key = item.key();
     const nlohmann::json& value = item.value();
     if (key == "format" || key == "version") continue;  // written by ToJson
     if (key == "scenes") {
@@ -166,7 +166,7 @@ CorpusConfig CorpusConfigFromJson(const nlohmann::json& json, const std::string&
         if (std::find(families.begin(), families.end(), family) == families.end())
           fail(key, fmt::format("unknown family '{}' (families: {})", family, JoinNames(families)));
         if (!count.is_number_integer() || count.get<long long>() < 0 || count.get<long long>() > 1000)
-          fail(key + "." + family, "must be an integer from 0 to 1000");
+          fail(fmt::format("{}.{}", key, family), "must be an integer from 0 to 1000");
         config.scenes[family] = count.get<int>();
       }
       continue;

@@ -165,7 +165,7 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
   for (const std::string& s : r.split.train) train_scenes += (train_scenes.empty() ? "" : ", ") + fs::path(s).stem().string();
   for (const std::string& s : r.split.test) test_scenes += (test_scenes.empty() ? "" : ", ") + fs::path(s).stem().string();
   doc.Paragraph("Training scenes: " + train_scenes + ". Test scenes: " + test_scenes + ".");
-  for (const auto& [what, why] : r.notes) doc.Paragraph("Not evaluated: " + what + ": " + why + ".");
+  for (const auto& [what, why] : r.notes) doc.Paragraph(fmt::format("Not evaluated: {}: {}.", what, why));
 
   // The precision table, laid out as the paper's.
   doc.Heading(2, "Predictive precision");

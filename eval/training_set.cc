@@ -21,6 +21,9 @@
 namespace futureloc::eval {
 namespace {
 
+// One record is a few kilobytes (30 future points and a dozen file entries).
+constexpr size_t kMaxRecordBytes = size_t{1} << 20;
+
 // The manifests of a training directory and the directory their paths are
 // relative to: DIR/manifest.jsonl (a corpus's index or any training set),
 // else every DIR/episodes/*/manifest.jsonl of a corpus not yet indexed.
@@ -121,18 +124,13 @@ TrainingRecord ParseTrainingRecord(const std::string& line, const std::string& s
 
 std::vector<TrainingRecord> ReadTrainingManifest(const std::filesystem::path& directory) {
   std::vector<TrainingRecord> records;
-  for (const auto& [manifest, base] : ManifestsOf(directory)) {
-    const std::string text = ReadFileBytes(manifest, size_t{4} << 30, /*allow_empty=*/true);
-    size_t start = 0, line_number = 0;
-    while (start < text.size()) {
-      size_t end = text.find('\n', start);
-      if (end == std::string::npos) end = text.size();
-      ++line_number;
-      const std::string line = text.substr(start, end - start);
-      start = end + 1;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      records.push_back(ParseTrainingRecord(line, fmt::format("{}:{}", manifest.string(), line_number), base));
-    }
+  for (const Manifest& manifest : ManifestsOf(directory)) {
+    // Streamed: a paper-size manifest is 350 MB, and only its records are kept.
+    ForEachLine(manifest.path, kMaxRecordBytes, [&](std::string_view line, size_t line_number) {
+      if (line.find_first_not_of(" \t\r") == std::string_view::npos) return;
+      records.push_back(ParseTrainingRecord(std::string(line),
+                                            fmt::format("{}:{}", manifest.path.string(), line_number), manifest.base));
+    });
   }
   if (records.empty()) throw InputError(directory.string(), "the manifests hold no records");
   return records;
@@ -230,6 +228,14 @@ std::vector<predictor::TrainingSample> BuildTrainingSamples(const std::vector<Tr
       frame = predictor::EgoFrame::FromGroundPlane(*plane);
       sample.egospace = LoadStoredMap(*stored, options.egospace);
     } else {
+      // The corpus fitted the plane on this frame's stereo depth and found
+      // none, so it stored no map: the frame has no ground plane, as a fit
+      // here would find (a feature-only corpus has no depth to try again).
+      if (!options.use_depth && !options.use_record_ground_plane && record.has_stereo_plane_field &&
+          !record.ground_plane_stereo) {
+        outcomes[i] = Outcome::kNoPlane;
+        return;
+      }
       if (record.depth.empty()) throw InputError(record.source, "the record has no 'depth' to compute its map from");
       if (!options.use_record_ground_plane && record.has_stereo_plane_field && !record.ground_plane_stereo && stored) {
         outcomes[i] = Outcome::kNoPlane;

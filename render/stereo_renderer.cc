@@ -15,6 +15,12 @@
 namespace futureloc::render {
 namespace {
 
+// OpenGL takes offsets into the bound buffer as pointers; this is the one
+// place the integer becomes one.
+void* BufferOffset(size_t bytes) {
+  return reinterpret_cast<void*>(bytes);  // NOLINT(performance-no-int-to-ptr): the GL API's convention
+}
+
 // One vertex per triangle corner: the face normal rides along so that the
 // vertex stage can light and map each flat face once (see shaders.cc).
 struct Vertex {
@@ -175,11 +181,11 @@ void UploadTriangles(const GlApi& gl, GLuint& vao, GLuint& vbo, GLuint& ibo, con
   gl.EnableVertexAttribArray(0);
   gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
   gl.EnableVertexAttribArray(1);
-  gl.VertexAttribIPointer(1, 1, GL_UNSIGNED_INT, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, object)));
+  gl.VertexAttribIPointer(1, 1, GL_UNSIGNED_INT, sizeof(Vertex), BufferOffset(offsetof(Vertex, object)));
   gl.EnableVertexAttribArray(2);
-  gl.VertexAttribIPointer(2, 1, GL_UNSIGNED_INT, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, material)));
+  gl.VertexAttribIPointer(2, 1, GL_UNSIGNED_INT, sizeof(Vertex), BufferOffset(offsetof(Vertex, material)));
   gl.EnableVertexAttribArray(3);
-  gl.VertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, nx)));
+  gl.VertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), BufferOffset(offsetof(Vertex, nx)));
   gl.BindVertexArray(0);
 }
 
@@ -502,7 +508,7 @@ void StereoRenderer::DrawStatic(State& s, const void* view_ptr, double near) {
   gl.BindVertexArray(s.scene_vao);
   for (const auto& [distance, draw] : s.order)
     gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(draw->index_count), GL_UNSIGNED_INT,
-                    reinterpret_cast<void*>(draw->first_index * sizeof(uint32_t)));
+                    BufferOffset(draw->first_index * sizeof(uint32_t)));
 }
 
 StereoFrame StereoRenderer::Render(const Rigid3& world_from_left_camera, const std::vector<PersonInstance>& people,

@@ -233,8 +233,9 @@ void EpisodeOptions::Check() const {
   const auto bad = [](double v, double lo, double hi) { return !std::isfinite(v) || v < lo || v > hi; };
   if (bad(duration_s, 1.0 / 30.0, 24 * 3600.0))
     throw InputError("episode options", fmt::format("duration {} s must be positive and at most a day", duration_s));
-  if (bad(rate_hz, 0.1, 1000.0))
-    throw InputError("episode options", fmt::format("rate {} Hz must lie in [0.1, 1000]", rate_hz));
+  if (bad(rate_hz, 1.0 / kMaxTimeStepS, 1000.0))
+    throw InputError("episode options", fmt::format("rate {} Hz must lie in [{}, 1000]: a step of at most {} s",
+                                                    rate_hz, 1.0 / kMaxTimeStepS, kMaxTimeStepS));
   if (crowd < 0 || crowd > 500)
     throw InputError("episode options", fmt::format("crowd of {} must lie in [0, 500]", crowd));
   if (bad(indoor_speed_min, 0.2, 3.0) || bad(indoor_speed_max, indoor_speed_min, 3.0) ||

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/geometry.h"
+#include "sim/motion.h"
 
 namespace futureloc::sim {
 
@@ -54,6 +55,10 @@ void GazeModel::DrawPitch() {
 }
 
 HeadState GazeModel::Step(double dt, double target_yaw, double body_yaw, double speed, bool paused) {
+  CheckTimeStep(dt, "gaze model");
+  if (!std::isfinite(target_yaw) || !std::isfinite(body_yaw) || !std::isfinite(speed) || speed < 0.0)
+    throw InputError("gaze model", fmt::format("target yaw {}, body yaw {} and speed {} must be finite (speed >= 0)",
+                                               target_yaw, body_yaw, speed));
   // Glances aside (not while paused: then the head looks around instead).
   if (glance_left_s_ > 0.0) {
     glance_left_s_ -= dt;
@@ -79,10 +84,12 @@ HeadState GazeModel::Step(double dt, double target_yaw, double body_yaw, double 
   pitch_left_s_ -= dt;
   if (pitch_left_s_ <= 0.0) DrawPitch();
   head_.pitch += (pitch_target_ - head_.pitch) * std::min(1.0, dt / options_.pitch_time_constant_s);
-  // Roll: Ornstein-Uhlenbeck around 0 with the stated stationary deviation.
-  const double theta = 1.0 / options_.roll_time_constant_s;
-  head_.roll +=
-      -theta * head_.roll * dt + DegToRad(options_.roll_stddev_deg) * std::sqrt(2.0 * theta * dt) * rng_.Normal();
+  // Roll: Ornstein-Uhlenbeck around 0 with the stated stationary deviation,
+  // stepped exactly (decay exp(-dt/tau), noise keeping the variance at
+  // sigma^2) so that it stays bounded for any step; the Euler step
+  // roll -= roll * dt / tau diverges once dt > 2 tau.
+  const double decay = std::exp(-dt / options_.roll_time_constant_s);
+  head_.roll = decay * head_.roll + DegToRad(options_.roll_stddev_deg) * std::sqrt(1.0 - decay * decay) * rng_.Normal();
   // Head bob at step frequency (two steps per stride).
   step_phase_ += 2.0 * M_PI * speed / options_.step_length_m * dt;
   const double walking = std::min(1.0, speed / 0.5);

@@ -31,7 +31,7 @@ PathFollower::PathFollower(const std::vector<Eigen::Vector2d>& path, const Speed
   FL_CHECK(!path.empty());
   points_.push_back(path.front());
   for (size_t i = 1; i < path.size(); ++i) {
-    const Eigen::Vector2d a = path[i - 1], b = path[i];
+    const Eigen::Vector2d &a = path[i - 1], &b = path[i];
     const double length = (b - a).norm();
     const int steps = std::max(1, static_cast<int>(std::ceil(length / kSpacing)));
     for (int k = 1; k <= steps; ++k) points_.push_back(a + (static_cast<double>(k) / steps) * (b - a));
@@ -88,7 +88,14 @@ double PathFollower::limit_here() const {
   return (1 - t) * limit_[i - 1] + t * limit_[i];
 }
 
+void CheckTimeStep(double dt, std::string_view who) {
+  if (!std::isfinite(dt) || dt <= 0.0 || dt > kMaxTimeStepS)
+    throw InputError(std::string(who), fmt::format("time step {} s must lie in (0, {}] s", dt, kMaxTimeStepS));
+}
+
 void PathFollower::Step(double dt, double speed_cap) {
+  CheckTimeStep(dt, "path follower");
+  if (std::isnan(speed_cap)) throw InputError("path follower", "the speed cap is NaN");
   const double target = std::min(limit_here(), std::max(0.0, speed_cap));
   const double dv = std::clamp(target - v_, -limits_.max_deceleration * dt, limits_.max_acceleration * dt);
   const double v_previous = v_;

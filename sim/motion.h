@@ -4,8 +4,10 @@
 // for yielding to other people.
 #pragma once
 
-#include <Eigen/Core>
+#include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace futureloc::sim {
 
@@ -19,13 +21,21 @@ struct SpeedLimits {
   void Check() const;  // throws InputError
 };
 
+// The longest simulation step: at 0.2 s a walker at 1.5 m/s moves 0.3 m, half
+// the personal space that yielding keeps clear. Longer steps let walkers pass
+// through each other between two checks, and explicit integrators such as the
+// head's need steps short against their time constants.
+inline constexpr double kMaxTimeStepS = 0.2;
+// Throws InputError(who, ...) unless 0 < dt <= kMaxTimeStepS.
+void CheckTimeStep(double dt, std::string_view who);
+
 class PathFollower {
  public:
   PathFollower() = default;
   // Resamples the path every 0.1 m and precomputes the speed limit along it.
   PathFollower(const std::vector<Eigen::Vector2d>& path, const SpeedLimits& limits, double initial_speed = 0.0);
 
-  // Advances by dt; `speed_cap` (>= 0) is the yielding limit.
+  // Advances by dt (CheckTimeStep); `speed_cap` (>= 0) is the yielding limit.
   void Step(double dt, double speed_cap);
 
   Eigen::Vector2d position() const { return PointAt(s_); }

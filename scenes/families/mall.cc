@@ -188,6 +188,8 @@ Scene GenerateMall(uint64_t seed, const FamilyParams& params) {
   if (w >= 7.0f) {
     const float spacing = kit.U(8.0f, 12.0f);
     const bool round = kit.rng.Bernoulli(0.5);
+    // A float counter: the committed scenes, goldens and metrics are made from this exact sequence.
+    // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter)
     for (float x = -0.5f * length + 0.5f * spacing; x < 0.5f * length - 2.0f; x += spacing)
       for (float zc : {0.5f * w - 2.2f, -0.5f * w + 2.2f}) {
         Footprint f;

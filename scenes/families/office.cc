@@ -43,6 +43,8 @@ void FurnishRoom(FamilyKit& kit, float x0, float z0, float x1, float z1, float f
     if (tw > 1.0f && td > 0.6f) {
       const float cx = 0.5f * (x0 + x1), cz = 0.5f * (z0 + z1);
       kit.placer.Occupy(AddTable(c, cx, cz, 0.0f, tw, td, 0.75f));
+      // A float counter: the committed scenes are made from this exact sequence.
+      // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter)
       for (float x = cx - 0.5f * tw + 0.4f; x < cx + 0.5f * tw - 0.2f; x += 0.8f)
         for (float sz : {-1.0f, 1.0f}) AddChair(c, x, cz + sz * (0.5f * td + 0.35f), sz > 0 ? 3.14159f : 0.0f);
     }
@@ -171,7 +173,7 @@ Scene GenerateOffice(uint64_t seed, const FamilyParams& params) {
     const float sign = side == 0 ? 1.0f : -1.0f;
     const int kind = static_cast<int>(kit.rng.UniformInt(4));
     const float along = kind == 0 ? kit.U(2.0f, 4.0f) : (kind == 1 ? 1.6f : 0.6f);
-    const float deep = kind == 1 ? 0.5f : 0.5f;
+    const float deep = 0.5f;
     const float zc = sign * (0.5f * cw - 0.1f - 0.5f * deep - 0.05f);
     kit.Scatter(
         ox + 2.0f, zc, ox + length - 2.0f, zc, along, deep, 0.4f, false,

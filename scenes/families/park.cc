@@ -125,6 +125,8 @@ Scene GeneratePark(uint64_t seed, const FamilyParams& params) {
     const Eigen::Vector2f d = (p1 - p0).normalized();
     const Eigen::Vector2f n(-d.y(), d.x());
     const float len = (p1 - p0).norm();
+    // Random strides along the path; the committed scenes are made from this exact sequence.
+    // NOLINTNEXTLINE(clang-analyzer-security.FloatLoopCounter)
     for (float t = kit.U(3.0f, 10.0f); t < len; t += kit.U(10.0f, 20.0f)) {
       const float side = kit.rng.Bernoulli(0.5) ? 1.0f : -1.0f;
       const Eigen::Vector2f p = p0 + d * t + n * side * (0.5f * path_w + 0.6f);

@@ -15,7 +15,7 @@ using testing::CommandResult;
 
 // Four units of five frames at 320 x 240: a few seconds.
 fs::path WriteConfig(const fs::path& dir) {
-  const fs::path path = dir / "small.yaml";
+  fs::path path = dir / "small.yaml";
   testing::WriteTextFile(path,
                          "# two scenes, two walkers each\n"
                          "scenes: {office: 1, street: 1}\n"

@@ -44,7 +44,7 @@ TEST(Camera, ScaledKeepsPixelEdges) {
 
 TEST(Camera, CheckRejectsImpossibleIntrinsics) {
   PinholeCamera good = PinholeCamera::FromHorizontalFov(640, 480, 70.0);
-  const auto expect_bad = [](PinholeCamera c) { EXPECT_THROW(c.Check("cam.json"), InputError); };
+  const auto expect_bad = [](const PinholeCamera& c) { EXPECT_THROW(c.Check("cam.json"), InputError); };
   PinholeCamera c = good;
   c.width = 0;
   expect_bad(c);

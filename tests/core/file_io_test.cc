@@ -1,6 +1,8 @@
 #include "core/file_io.h"
 
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -45,6 +47,48 @@ TEST(FileIo, ReadErrorsNameTheFileAndTheProblem) {
   testing::WriteTextFile(dir / "big.bin", std::string(2000, 'x'));
   expect_error(dir / "big.bin", "limit", 1000);
   EXPECT_EQ(ReadFileBytes(dir / "big.bin", 2000).size(), 2000u);
+}
+
+TEST(FileIo, ForEachLineStreamsLinesAcrossChunksAndBoundsTheirLength) {
+  const fs::path dir = testing::ScratchDir();
+  // Lines of every length up to 3 MiB, so that many straddle the 1 MiB
+  // chunks the reader uses; the last has no newline.
+  std::string text;
+  std::vector<std::string> expected;
+  for (size_t length :
+       {size_t{0}, size_t{1}, size_t{1} << 20, (size_t{1} << 20) - 1, size_t{5}, size_t{3} << 20, size_t{7}}) {
+    std::string line(length, 'a');
+    for (size_t i = 0; i < length; ++i) line[i] = static_cast<char>('a' + (i * 7 + length) % 26);
+    expected.push_back(line);
+    text += line + "\n";
+  }
+  text += "tail";
+  expected.push_back("tail");
+  testing::WriteTextFile(dir / "lines.txt", text);
+  std::vector<std::string> lines;
+  std::vector<size_t> numbers;
+  ForEachLine(dir / "lines.txt", size_t{4} << 20, [&](std::string_view line, size_t number) {
+    lines.emplace_back(line);
+    numbers.push_back(number);
+  });
+  ASSERT_EQ(lines.size(), expected.size());
+  for (size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i], expected[i]) << "line " << i + 1;
+    EXPECT_EQ(numbers[i], i + 1);
+  }
+  // A line over the limit is named, with its number.
+  try {
+    ForEachLine(dir / "lines.txt", size_t{2} << 20, [](std::string_view, size_t) {});
+    ADD_FAILURE() << "a 3 MiB line passed a 2 MiB limit";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lines.txt:6"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ForEachLine(dir / "absent.txt", 100, [](std::string_view, size_t) {}), InputError);
+  EXPECT_THROW(ForEachLine(dir, 100, [](std::string_view, size_t) {}), InputError);
+  testing::WriteTextFile(dir / "empty.txt", "");
+  size_t calls = 0;
+  ForEachLine(dir / "empty.txt", 100, [&](std::string_view, size_t) { ++calls; });
+  EXPECT_EQ(calls, 0u);
 }
 
 TEST(FileIo, InjectedWriteFaultLeavesNothingUnderTheFinalName) {

@@ -60,7 +60,7 @@ TEST(Random, UniformIntCoversEveryValueEvenly) {
   std::vector<int> counts(7, 0);
   const int n = 70000;
   for (int i = 0; i < n; ++i) counts[rng.UniformInt(uint64_t{7})]++;
-  for (int c : counts) EXPECT_NEAR(c, n / 7, 0.05 * n / 7);
+  for (int c : counts) EXPECT_NEAR(c, n / 7.0, 0.05 * n / 7.0);
   for (int i = 0; i < 1000; ++i) {
     const int64_t v = rng.UniformInt(-3, 3);
     EXPECT_GE(v, -3);

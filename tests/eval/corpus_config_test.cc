@@ -17,7 +17,7 @@ std::string ErrorOf(const std::string& text, const std::string& name = "bad.yaml
   try {
     ReadCorpusConfig(path, CorpusPreset("tiny"));
   } catch (const InputError& e) {
-    const std::string message = e.what();
+    std::string message = e.what();
     EXPECT_NE(message.find(path.string()), std::string::npos) << message;
     return message;
   }

@@ -47,7 +47,7 @@ std::map<std::string, std::string> Files(const fs::path& root) { return testing:
 
 const fs::path& SmallCorpus() {
   static const fs::path root = [] {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_corpus_test_{}", ::getpid());
+    fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_corpus_test_{}", ::getpid());
     fs::remove_all(dir);
     Generate(SmallConfig(), dir);
     IndexCorpus(dir);

@@ -40,7 +40,7 @@ TEST(SceneSplit, TestScenesNeverTrainAndBothEnvironmentsAreTested) {
 const fs::path& TinyCorpus() {
   static const fs::path root = [] {
     setenv("LP_NUM_THREADS", "1", 1);
-    const fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_evaluation_test_{}", ::getpid());
+    fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_evaluation_test_{}", ::getpid());
     fs::remove_all(dir);
     CorpusConfig config = CorpusPreset("tiny");
     config.duration_s = 17.0;

@@ -22,11 +22,11 @@ namespace futureloc::fuzz {
 // Readers that take a path get the input through a file in a private directory.
 inline std::filesystem::path InputFile(const std::string& extension, const uint8_t* data, size_t size) {
   static const std::filesystem::path dir = [] {
-    const std::filesystem::path d = std::filesystem::temp_directory_path() / ("futureloc-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::path d = std::filesystem::temp_directory_path() / ("futureloc-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
-  const std::filesystem::path path = dir / ("input" + extension);
+  std::filesystem::path path = dir / ("input" + extension);
   AtomicWriteFile(path, std::string(reinterpret_cast<const char*>(data), size), Durability::kRenameOnly);
   return path;
 }

@@ -73,8 +73,8 @@ TEST(DepthInput, NpyFloatAndDisparity) {
 
 TEST(DepthInput, OpenExrDepthChannel) {
   const auto dir = testing::ScratchDir();
-  std::vector<float> values(48, 3.25f);
   {
+    std::vector<float> values(48, 3.25f);  // outlives the file, which writes on closing
     Imf::Header header(8, 6);
     header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
     Imf::OutputFile file((dir / "d.exr").c_str(), header);

@@ -11,7 +11,6 @@
 namespace futureloc::predictor {
 namespace {
 
-using testing::Box;
 using testing::BoxWorld;
 using testing::CameraPose;
 

@@ -13,7 +13,10 @@ namespace futureloc::render {
 namespace {
 
 TEST(RenderBadInput, ImpossibleRigsAreRefused) {
-  const auto refused = [](RendererOptions options) { EXPECT_THROW(StereoRenderer{options}, InputError); };
+  // The constructor is what is tested; the object is meant to die at once.
+  const auto refused = [](const RendererOptions& options) {
+    EXPECT_THROW(StereoRenderer{options}, InputError);  // cppcheck-suppress unusedScopedObject
+  };
   for (std::pair<int, int> size : {std::pair{0, 480}, {640, -1}, {20000, 480}, {640, 17000}}) {
     RendererOptions o = testing::SmallRig(size.first, size.second);
     refused(o);

@@ -48,7 +48,7 @@ TEST(Labels, EveryPixelMatchesTheObjectDrawnThere) {
   const float half = 20.0f;
   auto builder = testing::FlatGroundBuilder(half);
   std::vector<Box> boxes;
-  const auto add = [&](PartLabel label, Eigen::Vector3f center_bottom, Eigen::Vector3f size) {
+  const auto add = [&](PartLabel label, const Eigen::Vector3f& center_bottom, const Eigen::Vector3f& size) {
     const uint32_t id = testing::AddBoxObject(builder, label, center_bottom, size, label == PartLabel::kProp ? 2 : 1);
     const Eigen::Vector3d c = center_bottom.cast<double>(), s = size.cast<double>();
     boxes.push_back({c - Eigen::Vector3d(s.x() / 2, 0, s.z() / 2), c + Eigen::Vector3d(s.x() / 2, s.y(), s.z() / 2),

@@ -53,7 +53,8 @@ TEST(GroundGrid, ThinDiagonalWallAndPoleAreCaught) {
   const Scene scene = std::move(builder).Finish();
   const GroundGrid grid = RasterizeGround(scene);
   // Along the wall every point is blocked, so no straight line can cross it.
-  for (float t = -2.8f; t <= 2.8f; t += 0.05f) {
+  for (int step = 0; step <= 112; ++step) {
+    const float t = -2.8f + 0.05f * static_cast<float>(step);
     const float x = t * std::cos(static_cast<float>(M_PI / 4)), z = -t * std::sin(static_cast<float>(M_PI / 4));
     EXPECT_FALSE(grid.IsFree(x, z)) << "gap in the wall at t=" << t;
   }

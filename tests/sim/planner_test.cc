@@ -68,7 +68,8 @@ TEST(Planner, GoesRoundTheWallWithAFreePath) {
 TEST(Planner, FailuresAreStatusesNotPaths) {
   const World w(Obstacles());
   PlanOptions options;
-  const auto expect = [&](Eigen::Vector2d start, Eigen::Vector2d goal, PlanStatus status, const PlanOptions& o) {
+  const auto expect = [&](const Eigen::Vector2d& start, const Eigen::Vector2d& goal, PlanStatus status,
+                          const PlanOptions& o) {
     const PlanResult r = w.planner->Plan(start, goal, o);
     EXPECT_EQ(r.status, status) << PlanStatusName(r.status) << ": " << r.message;
     EXPECT_TRUE(r.path.empty());

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,8 +26,8 @@ fs::path ScratchDir() {
   for (char& c : name)
     if (c == '/') c = '_';
   const char* tmp = std::getenv("TMPDIR");
-  const fs::path dir = fs::path(tmp ? tmp : "/tmp") / ("futureloc-tests-" + std::to_string(::getuid())) /
-                       (name + "-" + std::to_string(::getpid()));
+  fs::path dir = fs::path(tmp ? tmp : "/tmp") / ("futureloc-tests-" + std::to_string(::getuid())) /
+                 (name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -82,11 +83,12 @@ CommandResult RunFuturelocAndSignal(const std::vector<std::string>& args, const 
     return result;
   }
   int status = 0;
+  struct rusage usage = {};
   if (signal_after_s >= 0.0) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(signal_after_s);
     bool exited = false;
     while (std::chrono::steady_clock::now() < deadline)
-      if (waitpid(pid, &status, WNOHANG) == pid) {
+      if (wait4(pid, &status, WNOHANG, &usage) == pid) {
         exited = true;
         break;
       } else {
@@ -94,11 +96,12 @@ CommandResult RunFuturelocAndSignal(const std::vector<std::string>& args, const 
       }
     if (!exited) {
       ::kill(pid, signal_number);
-      waitpid(pid, &status, 0);
+      wait4(pid, &status, 0, &usage);
     }
   } else {
-    waitpid(pid, &status, 0);
+    wait4(pid, &status, 0, &usage);
   }
+  result.peak_rss_bytes = static_cast<size_t>(usage.ru_maxrss) * 1024;  // Linux reports kilobytes
   if (WIFSIGNALED(status)) {
     result.signaled = true;
     result.signal = WTERMSIG(status);

@@ -21,6 +21,7 @@ struct CommandResult {
   int signal = 0;
   std::string out;
   std::string err;
+  size_t peak_rss_bytes = 0;  // the child's peak resident set size (getrusage's ru_maxrss)
 };
 
 // Runs the futureloc binary (FUTURELOC_BIN, set by CTest) with `args`.
