@@ -82,7 +82,7 @@ export LP_NUM_THREADS="${LP_NUM_THREADS:-1}"
 # fuzzer for FUTURELOC_FUZZ_SECONDS (20) each.
 check_dir="${CHECK_BUILD_DIR:-build-check}"
 run_check() {
-  echo "setup: building in ${check_dir} (clang, ASan + UBSan, fuzzers)" >&2
+  echo "setup: building in ${check_dir} (clang, ASan + UBSan + LSan, fuzzers)" >&2
   CC=clang CXX=clang++ cmake -S . -B "$check_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DFUTURELOC_SANITIZE=ON -DFUTURELOC_FUZZ=ON -DFUTURELOC_BUILD_BENCH=OFF >&2
   cmake --build "$check_dir" -j "$jobs" >&2
