@@ -6,7 +6,7 @@
 #
 # BUILD_DIR must hold compile_commands.json (every futureloc build writes it).
 # cppcheck always reads everything; clang-tidy reads the library and program
-# sources (`sources`, what CI runs: about 7 minutes on 2 cores) or those and
+# sources (`sources`, what CI runs: about 9 minutes on 2 cores) or those and
 # the tests and benchmarks too (`everything`, about 20 minutes).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
