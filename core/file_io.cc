@@ -47,12 +47,22 @@ void ResetWriteFaultCounter() { g_write_operations = 0; }
 
 bool IsTemporaryName(std::string_view file_name) { return file_name.find(kTemporaryMarker) != std::string_view::npos; }
 
-std::string ReadFileBytes(const fs::path& path, size_t max_bytes, bool allow_empty) {
+namespace {
+
+// The checks every reader makes before opening a file.
+void RequireRegularFile(const fs::path& path) {
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
   if (error || !fs::exists(status)) throw InputError(path.string(), "no such file");
   if (fs::is_directory(status)) throw InputError(path.string(), "is a directory, not a file");
   if (!fs::is_regular_file(status)) throw InputError(path.string(), "is not a regular file");
+}
+
+}  // namespace
+
+std::string ReadFileBytes(const fs::path& path, size_t max_bytes, bool allow_empty) {
+  RequireRegularFile(path);
+  std::error_code error;
   const uintmax_t size = fs::file_size(path, error);
   if (error) throw InputError(path.string(), "cannot read its size: " + error.message());
   if (size == 0 && !allow_empty) throw InputError(path.string(), "file is empty");
@@ -68,11 +78,7 @@ std::string ReadFileBytes(const fs::path& path, size_t max_bytes, bool allow_emp
 
 void ForEachLine(const fs::path& path, size_t max_line_bytes,
                  const std::function<void(std::string_view line, size_t line_number)>& line_callback) {
-  std::error_code error;
-  const fs::file_status status = fs::status(path, error);
-  if (error || !fs::exists(status)) throw InputError(path.string(), "no such file");
-  if (fs::is_directory(status)) throw InputError(path.string(), "is a directory, not a file");
-  if (!fs::is_regular_file(status)) throw InputError(path.string(), "is not a regular file");
+  RequireRegularFile(path);
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw InputError(path.string(), "cannot open for reading: " + ErrnoText(errno));
   constexpr size_t kChunkBytes = size_t{1} << 20;
