@@ -1,6 +1,6 @@
 // One stereo frame (both views; RGB, depth and labels read back) at 640x480
-// beside a bare draw-and-read-back of the same triangles (flat colour, no
-// shading): the rasteriser's own limit. Targets: the stereo frame within
+// beside a bare draw-and-read-back of the same triangles (the same draws,
+// with flat colour and no shading): the rasteriser's own limit. Targets: the stereo frame within
 // 1.5x of the bare limit and at least 25 stereo frames per second per core.
 // Run with LP_NUM_THREADS=1 and =2 (bench/run_benchmarks.sh does both).
 #include <benchmark/benchmark.h>

@@ -2,6 +2,7 @@
 futureloc_add_library(render
   SOURCES
     gl_api.cc
+    face_culling.cc
     gl_context.cc
     module_info.cc
     shaders.cc

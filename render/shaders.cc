@@ -101,6 +101,7 @@ float Tiles(vec2 uv, uint seed, float fw, vec2 aspect, float grout, float stagge
 // thirteen times slower.
 float Pattern(vec2 uv, uint seed, float fw) {
   const int pattern = FUTURELOC_PATTERN;
+  const int kCloudsPattern = FUTURELOC_CLOUDS_PATTERN;
   if (pattern == 1) return Tiles(uv, seed, fw, vec2(1.0), 0.03, 0.0);                     // tiles
   if (pattern == 2) return Tiles(uv, seed, fw, vec2(1.0, 2.5), 0.05, 0.5);                // bricks
   if (pattern == 3) {                                                                       // planks
@@ -142,6 +143,7 @@ float Pattern(vec2 uv, uint seed, float fw) {
                   clamp(2.0 - 100.0 * fw, 0.0, 1.0);
     return 0.5 + 1.2 * (Fbm(uv, seed, 6, fw, Per(vec2(1.0))) - 0.5) - 0.4 * pores;
   }
+  if (pattern == kCloudsPattern) return Fbm(uv, seed, 4, fw, Per(vec2(1.0)));              // sky clouds
   if (pattern == 11)                                                                        // metal, brushed
     return Fbm(vec2(uv.x * 0.5, uv.y * 10.0), seed, 5, fw * 10.0, Per(vec2(0.5, 10.0)));
   return clamp(1.4 * (Fbm(uv, seed, 6, fw, Per(vec2(1.0))) - 0.5) + 0.5, 0.0, 1.0);      // noise
@@ -184,71 +186,91 @@ uniform vec3 u_eye;
 uniform vec3 u_sun_direction;
 uniform float u_sun;
 uniform float u_ambient;
-out vec3 v_world;
+out vec2 v_uv;                // in pattern tiles, on the face's mapping plane
 flat out uint v_object;
 flat out int v_layer;
-flat out float v_inverse_tile;
+flat out float v_macro_per_uv;  // macro variation tiles per pattern tile
 flat out vec3 v_color_a;
 flat out vec3 v_color_b;
 flat out float v_light;
-flat out int v_axis;  // the world plane the pattern is mapped on: 0 = zy, 1 = xz, 2 = xy
+const float kMacroPerMetre = 0.025;  // the macro variation: a 40 m tile
 void main() {
   vec4 world = u_world_from_model * vec4(a_position, 1.0);
-  v_world = world.xyz;
   v_object = u_object_override != 0u ? u_object_override : a_object;
   int material = u_use_slots != 0 ? u_slot_material[int(a_material)] : int(a_material);
   v_layer = material;
-  v_inverse_tile = texelFetch(u_materials, ivec2(0, material), 0).x;
+  float inverse_tile = texelFetch(u_materials, ivec2(0, material), 0).x;
   v_color_a = texelFetch(u_materials, ivec2(1, material), 0).rgb;
   v_color_b = texelFetch(u_materials, ivec2(2, material), 0).rgb;
   vec3 n = normalize(mat3(u_world_from_model) * a_normal);
   if (dot(n, u_eye - world.xyz) < 0.0) n = -n;  // light the side that is seen
   v_light = u_ambient * (0.8 + 0.2 * n.y) + u_sun * max(dot(n, u_sun_direction), 0.0);
   vec3 an = abs(n);
-  v_axis = an.y >= an.x && an.y >= an.z ? 1 : (an.x >= an.z ? 0 : 2);
+  // The world plane the pattern is mapped on, chosen per face; the
+  // coordinates on it are linear over the face, so they are interpolated.
+  vec2 planar = an.y >= an.x && an.y >= an.z ? world.xz : (an.x >= an.z ? world.zy : world.xy);
+  v_uv = planar * inverse_tile;
+  v_macro_per_uv = kMacroPerMetre / inverse_tile;
   gl_Position = u_clip_from_world * world;
 }
 )GLSL";
 
 constexpr const char kSceneFragmentBody[] = R"GLSL(
-in vec3 v_world;
+in vec2 v_uv;
 flat in uint v_object;
 flat in int v_layer;
-flat in float v_inverse_tile;
+flat in float v_macro_per_uv;
 flat in vec3 v_color_a;
 flat in vec3 v_color_b;
 flat in float v_light;
-flat in int v_axis;
 uniform sampler2DArray u_patterns;  // one mipmapped tile per material
 uniform sampler2D u_macro;          // metre-scale variation, 40 m tile
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_label;
 void main() {
-  vec2 planar = v_axis == 1 ? v_world.xz : (v_axis == 0 ? v_world.zy : v_world.xy);
-  float t = texture(u_patterns, vec3(planar * v_inverse_tile, float(v_layer))).r;
+  float t = texture(u_patterns, vec3(v_uv, float(v_layer))).r;
   // Stains, wear and patches on every surface: fine patterns vanish into
   // their mipmaps at a distance, and stereo still needs texture there.
-  float macro = 0.78 + 0.44 * textureLod(u_macro, planar * 0.025, 0.0).r;
+  float macro = 0.78 + 0.44 * textureLod(u_macro, v_uv * v_macro_per_uv, 0.0).r;
   o_color = vec4(Sensor(mix(v_color_b, v_color_a, t) * (macro * v_light)), gl_FrontFacing ? 1.0 : 0.0);
   o_label = v_object;
 }
 )GLSL";
 
-constexpr const char kSkyFragmentBody[] = R"GLSL(
+// The sky's full-viewport triangle with the world ray of each corner: the
+// unnormalised ray is linear in the pixel, so it is interpolated, and a
+// fragment only normalises it.
+constexpr const char kSkyVertex[] = R"GLSL(#version 330 core
 uniform mat3 u_world_from_camera;
 uniform vec4 u_intrinsics;  // fx, fy, cx, cy
+uniform vec2 u_size;        // width, height in pixels
+noperspective out vec3 v_ray;
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+  vec2 pixel = p * u_size - 0.5;  // window p * size is the pixel's edge; its centre is at +0.5
+  v_ray = u_world_from_camera * vec3((pixel - u_intrinsics.zw) / u_intrinsics.xy, 1.0);
+}
+)GLSL";
+
+constexpr const char kSkyFragmentBody[] = R"GLSL(
+uniform sampler2D u_clouds;
+uniform float u_inverse_cloud_tile;
+noperspective in vec3 v_ray;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_label;
 void main() {
-  vec2 pixel = gl_FragCoord.xy - 0.5;
-  vec3 ray = normalize(u_world_from_camera * vec3((pixel - u_intrinsics.zw) / u_intrinsics.xy, 1.0));
-  float e = ray.y;
+  vec3 ray = v_ray * inversesqrt(dot(v_ray, v_ray));
+  float e = ray.y;  // the sine of the elevation
+  // A gradient from the horizon up, in the square root of the elevation's
+  // sine (a pow() costs llvmpipe as much as the rest of the sky).
   vec3 zenith = vec3(0.36, 0.56, 0.86), horizon = vec3(0.80, 0.86, 0.92), below = vec3(0.62, 0.62, 0.60);
-  vec3 color = e > 0.0 ? mix(horizon, zenith, pow(e, 0.6)) : mix(horizon, below, clamp(-8.0 * e, 0.0, 1.0));
+  vec3 color = e > 0.0 ? mix(horizon, zenith, sqrt(e)) : mix(horizon, below, clamp(-8.0 * e, 0.0, 1.0));
   if (e > 0.02) {
+    // Clouds on a plane: fractal noise baked into a repeating, mipmapped
+    // tile, so that the mipmaps filter it with distance.
     vec2 cloud_uv = ray.xz / e * 0.08;
-    float fw = max(length(dFdx(cloud_uv)), length(dFdy(cloud_uv)));
-    float cloud = smoothstep(0.5, 0.8, Fbm(cloud_uv, 77u, 4, fw, ivec2(1 << 20)));
+    float cloud = smoothstep(0.5, 0.8, texture(u_clouds, cloud_uv * u_inverse_cloud_tile).r);
     color = mix(color, vec3(0.97), 0.8 * cloud * smoothstep(0.02, 0.2, e));
   }
   o_color = vec4(Sensor(color), 1.0);
@@ -281,11 +303,13 @@ std::string SceneFragmentShader(const ShaderFeatures& features) {
   return Header(features) + kCommon + kSceneFragmentBody;
 }
 std::string FullscreenVertexShader() { return kFullscreenVertex; }
+std::string SkyVertexShader() { return kSkyVertex; }
 std::string SkyFragmentShader(const ShaderFeatures& features) {
-  return Header(features) + kCommon + kNoise + kSkyFragmentBody;
+  return Header(features) + kCommon + kSkyFragmentBody;
 }
 std::string BakeFragmentShader(int pattern) {
-  return Header({}) + "#define FUTURELOC_PATTERN " + std::to_string(pattern) + "\n" + kCommon + kNoise +
+  return Header({}) + "#define FUTURELOC_PATTERN " + std::to_string(pattern) + "\n#define FUTURELOC_CLOUDS_PATTERN " +
+         std::to_string(kCloudsPattern) + "\n" + kCommon + kNoise +
          kBakeFragmentBody;
 }
 std::string BareFragmentShader() { return std::string("#version 330 core\n") + kBareFragmentBody; }

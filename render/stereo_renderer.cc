@@ -4,11 +4,13 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/random.h"
+#include "render/face_culling.h"
 #include "render/shaders.h"
 #include "scenes/person.h"
 
@@ -30,10 +32,11 @@ struct Vertex {
   float nx, ny, nz;   // face normal
 };
 
-// Appends a mesh as separate triangles with their face normals.
-void AppendTriangles(const scenes::Mesh& mesh, uint32_t object, std::vector<Vertex>& vertices,
-                     std::vector<uint32_t>& indices) {
-  for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+// Appends triangles of a mesh (`triangles`: their numbers) as separate
+// triangles with their face normals.
+void AppendTriangles(const scenes::Mesh& mesh, const std::vector<uint32_t>& triangles, uint32_t object,
+                     std::vector<Vertex>& vertices, std::vector<uint32_t>& indices) {
+  for (const uint32_t t : triangles) {
     const Eigen::Vector3f& a = mesh.positions[mesh.indices[3 * t]];
     const Eigen::Vector3f& b = mesh.positions[mesh.indices[3 * t + 1]];
     const Eigen::Vector3f& c = mesh.positions[mesh.indices[3 * t + 2]];
@@ -48,9 +51,26 @@ void AppendTriangles(const scenes::Mesh& mesh, uint32_t object, std::vector<Vert
   }
 }
 
-struct MeshDraw {
+// A run of indices drawn with one call.
+struct IndexRange {
   size_t first_index = 0;
   size_t index_count = 0;
+};
+
+// A closed part of a mesh (face_culling.h), drawn without its back faces
+// unless the near plane can reach it.
+struct ClosedPart {
+  IndexRange range;
+  Eigen::AlignedBox3f bounds;
+};
+
+// One mesh of the static scene: its open parts first, then its closed parts,
+// contiguous in the index buffer.
+struct MeshDraw {
+  IndexRange open;
+  IndexRange closed;  // all closed parts
+  Eigen::AlignedBox3f closed_bounds;
+  std::vector<ClosedPart> closed_parts;
   Eigen::AlignedBox3f bounds;
 };
 
@@ -59,8 +79,8 @@ struct Program {
   GLint clip_from_world = -1, world_from_model = -1, object_override = -1, use_slots = -1, slot_material = -1;
   GLint materials = -1, eye = -1, sun_direction = -1, sun = -1, ambient = -1;
   GLint noise_sigma = -1, noise_seed = -1, vignetting = -1, principal = -1, half_diagonal = -1;
-  GLint world_from_camera = -1, intrinsics = -1;
-  GLint patterns = -1, macro = -1;
+  GLint world_from_camera = -1, intrinsics = -1, size = -1;
+  GLint patterns = -1, macro = -1, clouds = -1, inverse_cloud_tile = -1;
   GLint bake_seed = -1, bake_tile = -1, bake_texels = -1;
 };
 
@@ -119,8 +139,11 @@ Program LinkProgram(const GlApi& gl, const char* vertex, const char* fragment) {
   p.half_diagonal = at("u_half_diagonal");
   p.world_from_camera = at("u_world_from_camera");
   p.intrinsics = at("u_intrinsics");
+  p.size = at("u_size");
   p.patterns = at("u_patterns");
   p.macro = at("u_macro");
+  p.clouds = at("u_clouds");
+  p.inverse_cloud_tile = at("u_inverse_cloud_tile");
   p.bake_seed = at("u_seed");
   p.bake_tile = at("u_tile");
   p.bake_texels = at("u_texels");
@@ -207,11 +230,12 @@ struct StereoRenderer::State {
   GLuint scene_vao = 0, scene_vbo = 0, scene_ibo = 0;
   GLuint person_vao = 0, person_vbo = 0, person_ibo = 0, empty_vao = 0;
   GLsizei person_index_count = 0;
-  GLuint materials_texture = 0, patterns_texture = 0, macro_texture = 0, bake_fbo = 0;
+  GLuint materials_texture = 0, patterns_texture = 0, macro_texture = 0, clouds_texture = 0, bake_fbo = 0;
   std::vector<MeshDraw> draws;
   size_t triangles = 0;
   uint32_t person_slot_base[scenes::kNumPersonSlots] = {};
   bool have_scene = false;
+  bool skip_hidden_back_faces = true;
   std::vector<uint8_t> rgba;
   std::vector<float> depth_buffer;
   std::vector<uint32_t> labels_buffer;
@@ -260,6 +284,7 @@ StereoRenderer::StereoRenderer(const RendererOptions& options) : options_(option
   options_.Check();
   State& s = *state_;
   s.camera = options_.rig.Camera();
+  s.skip_hidden_back_faces = options_.skip_hidden_back_faces;
   s.context = CreateGlContext(options_.backend, options_.backend_explicit);
   if (s.camera.width > s.context->max_size() || s.camera.height > s.context->max_size())
     throw InputError("stereo rig",
@@ -270,7 +295,7 @@ StereoRenderer::StereoRenderer(const RendererOptions& options) : options_(option
   features.noise = options_.imaging.noise_sigma > 0.0;
   features.vignetting = options_.imaging.vignetting > 0.0;
   s.scene = LinkProgram(gl, SceneVertexShader().c_str(), SceneFragmentShader(features).c_str());
-  s.sky = LinkProgram(gl, FullscreenVertexShader().c_str(), SkyFragmentShader(features).c_str());
+  s.sky = LinkProgram(gl, SkyVertexShader().c_str(), SkyFragmentShader(features).c_str());
   s.bare = LinkProgram(gl, SceneVertexShader().c_str(), BareFragmentShader().c_str());
 
   gl.GenFramebuffers(1, &s.fbo);
@@ -301,7 +326,12 @@ StereoRenderer::StereoRenderer(const RendererOptions& options) : options_(option
   // The person template, drawn per person with its own pose and clothes.
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
-  for (const scenes::Mesh& mesh : scenes::PersonTemplate()) AppendTriangles(mesh, 0u, vertices, indices);
+  // People are drawn two-sided: they are few, and move close to the camera.
+  for (const scenes::Mesh& mesh : scenes::PersonTemplate()) {
+    std::vector<uint32_t> all(mesh.triangle_count());
+    std::iota(all.begin(), all.end(), 0u);
+    AppendTriangles(mesh, all, 0u, vertices, indices);
+  }
   UploadTriangles(gl, s.person_vao, s.person_vbo, s.person_ibo, vertices, indices);
   s.person_index_count = static_cast<GLsizei>(indices.size());
   CheckGl(gl, "renderer setup");
@@ -317,7 +347,8 @@ StereoRenderer::~StereoRenderer() {
     if (buffer) gl.DeleteBuffers(1, &buffer);
   for (GLuint rb : {state_->color_rb, state_->label_rb, state_->depth_rb}) gl.DeleteRenderbuffers(1, &rb);
   gl.DeleteFramebuffers(1, &state_->fbo);
-  for (GLuint texture : {state_->materials_texture, state_->patterns_texture, state_->macro_texture})
+  for (GLuint texture :
+       {state_->materials_texture, state_->patterns_texture, state_->macro_texture, state_->clouds_texture})
     if (texture) gl.DeleteTextures(1, &texture);
   if (state_->bake_fbo) gl.DeleteFramebuffers(1, &state_->bake_fbo);
   for (GLuint program : {state_->scene.id, state_->sky.id, state_->bare.id}) gl.DeleteProgram(program);
@@ -365,13 +396,26 @@ void StereoRenderer::SetScene(const scenes::Scene& scene) {
   s.triangles = 0;
   for (const scenes::Mesh& mesh : scene.meshes) {
     if (mesh.label == scenes::PartLabel::kAgent) continue;  // people are drawn per frame
+    const uint32_t object = scenes::EncodeLabel(mesh.label, mesh.instance_id);
+    const std::vector<MeshPart> parts = SplitIntoParts(mesh);
     MeshDraw draw;
-    draw.first_index = indices.size();
     for (const auto& p : mesh.positions) draw.bounds.extend(p);
-    AppendTriangles(mesh, scenes::EncodeLabel(mesh.label, mesh.instance_id), vertices, indices);
-    draw.index_count = indices.size() - draw.first_index;
+    draw.open.first_index = indices.size();
+    for (const MeshPart& part : parts)
+      if (!part.closed) AppendTriangles(mesh, part.triangles, object, vertices, indices);
+    draw.open.index_count = indices.size() - draw.open.first_index;
+    draw.closed.first_index = indices.size();
+    for (const MeshPart& part : parts) {
+      if (!part.closed) continue;
+      ClosedPart closed{{indices.size(), 0}, part.bounds};
+      AppendTriangles(mesh, part.triangles, object, vertices, indices);
+      closed.range.index_count = indices.size() - closed.range.first_index;
+      draw.closed_bounds.extend(part.bounds);
+      draw.closed_parts.push_back(closed);
+    }
+    draw.closed.index_count = indices.size() - draw.closed.first_index;
     s.triangles += mesh.triangle_count();
-    s.draws.push_back(draw);
+    s.draws.push_back(std::move(draw));
   }
   UploadTriangles(gl, s.scene_vao, s.scene_vbo, s.scene_ibo, vertices, indices);
   CheckGl(gl, "scene upload");
@@ -400,6 +444,8 @@ void SetViewUniforms(const GlApi& gl, const Program& p, const ViewSetup& view, c
                      const ImagingOptions& imaging) {
   gl.Uniform1i(p.patterns, 1);
   gl.Uniform1i(p.macro, 2);
+  gl.Uniform1i(p.clouds, 3);
+  gl.Uniform1f(p.inverse_cloud_tile, 1.0f / kCloudTileUnits);
   const auto clip = ToGl(view.clip_from_world);
   gl.UniformMatrix4fv(p.clip_from_world, 1, GL_FALSE, clip.data());
   const auto identity = ToGl(Eigen::Matrix4d::Identity());
@@ -475,6 +521,14 @@ void StereoRenderer::BakePatterns(State& s, const std::vector<scenes::Material>&
     draw_tile(static_cast<int>(scenes::TexturePattern::kNoise), 4099u, kMacroTileUnits, kMacroTexels);
     finish(GL_TEXTURE_2D, GL_NEAREST, GL_NEAREST);
   }
+  if (!s.clouds_texture) {
+    gl.GenTextures(1, &s.clouds_texture);
+    gl.BindTexture(GL_TEXTURE_2D, s.clouds_texture);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, kCloudTexels, kCloudTexels, 0, GL_RED, GL_UNSIGNED_BYTE, nullptr);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, s.clouds_texture, 0);
+    draw_tile(kCloudsPattern, 77u, kCloudTileUnits, kCloudTexels);
+    finish(GL_TEXTURE_2D, GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR);
+  }
   gl.Enable(GL_DEPTH_TEST);
   gl.BindVertexArray(0);
   gl.BindFramebuffer(GL_FRAMEBUFFER, s.fbo);
@@ -489,6 +543,8 @@ void StereoRenderer::BindTextures(State& s) {
   gl.BindTexture(GL_TEXTURE_2D_ARRAY, s.patterns_texture);
   gl.ActiveTexture(GL_TEXTURE2);
   gl.BindTexture(GL_TEXTURE_2D, s.macro_texture);
+  gl.ActiveTexture(GL_TEXTURE3);
+  gl.BindTexture(GL_TEXTURE_2D, s.clouds_texture);
   gl.ActiveTexture(GL_TEXTURE0);
 }
 
@@ -506,9 +562,47 @@ void StereoRenderer::DrawStatic(State& s, const void* view_ptr, double near) {
     return a.first < b.first || (a.first == b.first && a.second < b.second);
   });
   gl.BindVertexArray(s.scene_vao);
-  for (const auto& [distance, draw] : s.order)
-    gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(draw->index_count), GL_UNSIGNED_INT,
-                    BufferOffset(draw->first_index * sizeof(uint32_t)));
+  // Back faces of closed parts are skipped where that leaves the image as it
+  // would be two-sided (face_culling.h); GL state changes only when needed.
+  const auto reach = static_cast<float>(NearPlaneReach(s.camera, near));
+  const Eigen::Vector3f eye = view.eye.cast<float>();
+  bool culling = false;
+  const auto draw_range = [&](const IndexRange& range, bool cull) {
+    if (range.index_count == 0) return;
+    if (cull != culling) {
+      if (cull) gl.Enable(GL_CULL_FACE);
+      else gl.Disable(GL_CULL_FACE);
+      culling = cull;
+    }
+    gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(range.index_count), GL_UNSIGNED_INT,
+                    BufferOffset(range.first_index * sizeof(uint32_t)));
+  };
+  for (const auto& [distance, draw] : s.order) {
+    draw_range(draw->open, false);
+    if (!s.skip_hidden_back_faces) {
+      draw_range(draw->closed, false);
+      continue;
+    }
+    if (CanCullBackFaces(draw->closed_bounds, eye, reach)) {
+      draw_range(draw->closed, true);
+      continue;
+    }
+    // Near the eye: part by part, merging neighbours that agree.
+    IndexRange run;
+    bool run_cull = false;
+    for (const ClosedPart& part : draw->closed_parts) {
+      const bool cull = CanCullBackFaces(part.bounds, eye, reach);
+      if (run.index_count > 0 && cull == run_cull) {
+        run.index_count += part.range.index_count;
+        continue;
+      }
+      draw_range(run, run_cull);
+      run = part.range;
+      run_cull = cull;
+    }
+    draw_range(run, run_cull);
+  }
+  if (culling) gl.Disable(GL_CULL_FACE);
 }
 
 StereoFrame StereoRenderer::Render(const Rigid3& world_from_left_camera, const std::vector<PersonInstance>& people,
@@ -591,6 +685,7 @@ StereoFrame StereoRenderer::Render(const Rigid3& world_from_left_camera, const s
     gl.UniformMatrix3fv(s.sky.world_from_camera, 1, GL_FALSE, rotation.data());
     gl.Uniform4f(s.sky.intrinsics, static_cast<float>(camera.fx), static_cast<float>(camera.fy),
                  static_cast<float>(camera.cx), static_cast<float>(camera.cy));
+    gl.Uniform2f(s.sky.size, static_cast<float>(camera.width), static_cast<float>(camera.height));
     gl.BindVertexArray(s.empty_vao);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
     gl.DepthMask(GL_TRUE);
@@ -602,14 +697,15 @@ StereoFrame StereoRenderer::Render(const Rigid3& world_from_left_camera, const s
     rgb = ImageRgb8(w, h, 3);
     s.rgba.resize(pixels * 4);
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-    gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, s.rgba.data());
     size_t back_faces = 0;
+    gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, s.rgba.data());
+    const uint8_t* in = s.rgba.data();
     uint8_t* out = rgb.data();
-    for (size_t i = 0; i < pixels; ++i) {
-      out[3 * i] = s.rgba[4 * i];
-      out[3 * i + 1] = s.rgba[4 * i + 1];
-      out[3 * i + 2] = s.rgba[4 * i + 2];
-      back_faces += s.rgba[4 * i + 3] == 0;
+    for (size_t i = 0; i < pixels; ++i, in += 4, out += 3) {
+      out[0] = in[0];
+      out[1] = in[1];
+      out[2] = in[2];
+      back_faces += in[3] == 0;
     }
     if (left) {
       frame.back_face_fraction = static_cast<double>(back_faces) / static_cast<double>(pixels);

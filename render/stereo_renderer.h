@@ -62,6 +62,10 @@ struct RendererOptions {
   bool right_depth = false;
   // Refuse a pose from which most of the view shows the inside of geometry.
   bool refuse_inside_geometry = true;
+  // Skip the back faces of closed parts of the scene where they cannot show
+  // (render/face_culling.h): the same images, a third less work on llvmpipe.
+  // False draws every face two-sided.
+  bool skip_hidden_back_faces = true;
 
   void Check() const;
 };
@@ -105,8 +109,9 @@ class StereoRenderer {
   StereoFrame Render(const Rigid3& world_from_left_camera, const std::vector<PersonInstance>& people = {},
                      uint64_t frame_index = 0);
 
-  // The same triangles with flat colour and no shading, colour and depth of
-  // both views read back: the rasteriser's own limit (for benchmarks).
+  // The same draws (the same culling, order and skipped back faces) with flat
+  // colour and no shading, colour and depth of both views read back: the
+  // rasteriser's own limit (for benchmarks).
   void RenderBare(const Rigid3& world_from_left_camera);
 
   const RendererOptions& options() const { return options_; }
