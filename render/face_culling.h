@@ -4,7 +4,8 @@
 // may be open (a single-sided wall, a ground quad) and because the back-face
 // count is how a camera inside geometry is found. But half the triangles of
 // a closed solid face away from any camera outside it, and on llvmpipe
-// rasterising and shading them is a third of the frame (docs/performance.md).
+// rasterising and shading them is a quarter to a third of the frame
+// (docs/performance.md).
 //
 // A part of a mesh (a connected component) that is closed and oriented
 // outward can skip its back faces for a view whose near-plane rectangle
