@@ -80,7 +80,8 @@ std::vector<MeshPart> SplitIntoParts(const scenes::Mesh& mesh) {
   // Closed and outward: each undirected edge once each way; positive volume
   // (divergence theorem: V = sum over triangles of a . (b x c) / 6).
   for (MeshPart& part : parts) {
-    std::unordered_map<uint64_t, int> forward_minus_backward, uses;
+    // Per undirected edge: how often it runs from its lower corner up, and down.
+    std::unordered_map<uint64_t, std::array<int, 2>> runs;
     double six_volume = 0.0;
     const Eigen::Vector3d origin = part.bounds.center().cast<double>();  // keeps the sum well conditioned
     for (uint32_t t : part.triangles) {
@@ -92,13 +93,11 @@ std::vector<MeshPart> SplitIntoParts(const scenes::Mesh& mesh) {
       }
       six_volume += p[0].dot(p[1].cross(p[2]));
       for (int k = 0; k < 3; ++k) {
-        const uint64_t edge = edge_key(t, k);
-        forward_minus_backward[edge] += c[k] < c[(k + 1) % 3] ? 1 : -1;
-        ++uses[edge];
+        ++runs[edge_key(t, k)][c[k] < c[(k + 1) % 3] ? 0 : 1];
       }
     }
-    part.closed = six_volume > 0.0 && std::all_of(uses.begin(), uses.end(), [&](const auto& e) {
-                    return e.second == 2 && forward_minus_backward[e.first] == 0;
+    part.closed = six_volume > 0.0 && std::all_of(runs.begin(), runs.end(), [](const auto& e) {
+                    return e.second[0] == 1 && e.second[1] == 1;
                   });
   }
   return parts;

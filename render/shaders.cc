@@ -156,14 +156,20 @@ void main() {
 }
 )GLSL";
 
-// A full-viewport triangle (for baking and for the sky).
-constexpr const char kFullscreenVertex[] = R"GLSL(#version 330 core
-void main() {
-  // At depth 0 (infinitely far): the sky is drawn after the scene with the
-  // depth test GL_EQUAL, so only sky pixels are shaded.
+// The three corners of a triangle that covers the viewport, at depth 0
+// (infinitely far): the sky is drawn after the scene with the depth test
+// GL_EQUAL, so only sky pixels are shaded. p is the corner in viewport units.
+constexpr const char kFullscreenCorner[] = R"GLSL(
+vec2 FullscreenCorner() {
   vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
   gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+  return p;
 }
+)GLSL";
+
+// For baking.
+constexpr const char kFullscreenVertexBody[] = R"GLSL(
+void main() { FullscreenCorner(); }
 )GLSL";
 
 // ---------------------------------------------------------------------------
@@ -240,14 +246,13 @@ void main() {
 // The sky's full-viewport triangle with the world ray of each corner: the
 // unnormalised ray is linear in the pixel, so it is interpolated, and a
 // fragment only normalises it.
-constexpr const char kSkyVertex[] = R"GLSL(#version 330 core
+constexpr const char kSkyVertexBody[] = R"GLSL(
 uniform mat3 u_world_from_camera;
 uniform vec4 u_intrinsics;  // fx, fy, cx, cy
 uniform vec2 u_size;        // width, height in pixels
 noperspective out vec3 v_ray;
 void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+  vec2 p = FullscreenCorner();
   vec2 pixel = p * u_size - 0.5;  // window p * size is the pixel's edge; its centre is at +0.5
   v_ray = u_world_from_camera * vec3((pixel - u_intrinsics.zw) / u_intrinsics.xy, 1.0);
 }
@@ -302,8 +307,10 @@ std::string SceneVertexShader() { return std::string("#version 330 core\n") + kS
 std::string SceneFragmentShader(const ShaderFeatures& features) {
   return Header(features) + kCommon + kSceneFragmentBody;
 }
-std::string FullscreenVertexShader() { return kFullscreenVertex; }
-std::string SkyVertexShader() { return kSkyVertex; }
+std::string FullscreenVertexShader() {
+  return std::string("#version 330 core\n") + kFullscreenCorner + kFullscreenVertexBody;
+}
+std::string SkyVertexShader() { return std::string("#version 330 core\n") + kFullscreenCorner + kSkyVertexBody; }
 std::string SkyFragmentShader(const ShaderFeatures& features) {
   return Header(features) + kCommon + kSkyFragmentBody;
 }

@@ -30,7 +30,7 @@ inline constexpr int kCloudsPattern = 100;
 // 32-bit label code.
 std::string SceneVertexShader();
 std::string SceneFragmentShader(const ShaderFeatures& features);
-// A full-viewport triangle at infinite depth, for the sky and for baking.
+// A full-viewport triangle at infinite depth, for baking.
 std::string FullscreenVertexShader();
 // The same triangle carrying each pixel's world ray, for the sky.
 std::string SkyVertexShader();

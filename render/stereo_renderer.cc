@@ -697,7 +697,6 @@ StereoFrame StereoRenderer::Render(const Rigid3& world_from_left_camera, const s
     rgb = ImageRgb8(w, h, 3);
     s.rgba.resize(pixels * 4);
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-    size_t back_faces = 0;
     gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, s.rgba.data());
     const uint8_t* in = s.rgba.data();
     uint8_t* out = rgb.data();
@@ -705,9 +704,11 @@ StereoFrame StereoRenderer::Render(const Rigid3& world_from_left_camera, const s
       out[0] = in[0];
       out[1] = in[1];
       out[2] = in[2];
-      back_faces += in[3] == 0;
     }
     if (left) {
+      // Alpha is 0 where a back face was drawn (shaders.h).
+      size_t back_faces = 0;
+      for (size_t i = 0; i < pixels; ++i) back_faces += s.rgba[4 * i + 3] == 0;
       frame.back_face_fraction = static_cast<double>(back_faces) / static_cast<double>(pixels);
       frame.left_labels = LabelImage(w, h);
       gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
