@@ -12,7 +12,8 @@
 # Safe to rerun: packages already present are not reinstalled and the build
 # is incremental. Environment: BUILD_DIR (default build), JOBS (default: all
 # cores), DEMO_DIR (default futureloc-demo), CHECK_BUILD_DIR (default
-# build-check), FUTURELOC_FUZZ_SECONDS (default 20 per fuzzer),
+# build-check), FUTURELOC_FUZZ_RUNS (executions per fuzzer; default set per
+# harness in tests/fuzz/CMakeLists.txt), FUTURELOC_FUZZ_SECONDS (cap, default 60),
 # FUTURELOC_LINT_SCOPE (sources or everything; default sources).
 set -euo pipefail
 
@@ -30,7 +31,7 @@ packages=(
   # OMPL's CMake config links these four, which libompl-dev does not pull in
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   # small libraries
-  libnanoflann-dev libhnswlib-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libfmt-dev libpng-dev libopenexr-dev libxxhash-dev libdeflate-dev
+  libnanoflann-dev libhnswlib-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev libpugixml-dev libfmt-dev libpng-dev libopenexr-dev libxxhash-dev libdeflate-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the sanitizer and fuzzing build (./setup.sh check): clang, libFuzzer
@@ -79,7 +80,7 @@ export LP_NUM_THREADS="${LP_NUM_THREADS:-1}"
 # app/cli and app/generate for time (the demo, 20 kills), app/memory because
 # ASan's shadow memory is not the program's, app/predictor_commands and
 # regression/* because their synthetic data differ under clang. Then every
-# fuzzer for FUTURELOC_FUZZ_SECONDS (20) each.
+# fuzzer for its fixed number of executions (about 20 to 35 s each).
 check_dir="${CHECK_BUILD_DIR:-build-check}"
 run_check() {
   echo "setup: building in ${check_dir} (clang, ASan + UBSan + LSan, fuzzers)" >&2

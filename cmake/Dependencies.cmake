@@ -112,6 +112,11 @@ else()
   target_link_libraries(futureloc::yaml INTERFACE yaml-cpp)
 endif()
 
+# OpenCV calibration XML is parsed with pugixml, not cv::FileStorage (whose
+# XML parser read past the end of "<?xml n=", found by fuzz_text).
+find_package(pugixml 1.11 REQUIRED CONFIG)
+add_library(futureloc::pugixml ALIAS pugixml::pugixml)
+
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 add_library(futureloc::nanoflann INTERFACE IMPORTED)
 target_include_directories(futureloc::nanoflann SYSTEM INTERFACE ${NANOFLANN_INCLUDE_DIR})

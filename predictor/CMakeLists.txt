@@ -17,4 +17,4 @@ futureloc_add_library(predictor
     stereo.cc
     trajectory_basis.cc
   PUBLIC_DEPS futureloc::core
-  PRIVATE_DEPS futureloc::opencv futureloc::openexr futureloc::yaml)
+  PRIVATE_DEPS futureloc::opencv futureloc::openexr futureloc::yaml futureloc::pugixml)

@@ -4,10 +4,14 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
+#include <pugixml.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <OpenEXR/ImfChannelList.h>
@@ -153,13 +157,15 @@ DepthImage LoadDepth(const std::filesystem::path& path, const PinholeCamera& cam
 
 namespace {
 
-// OpenCV's calibration YAML read with yaml-cpp: OpenCV 4.6's own YAML parser
-// crashed (a null dereference inside cv::FileStorage) on a malformed file
-// found by fuzz_text, so YAML never reaches it. The format: a "%YAML:1.0"
-// line, then camera_matrix (or cameraMatrix, K, M1, K1) as
-// !!opencv-matrix {rows, cols, dt, data}, image_width and image_height (or
-// imageSize [w, h]), optional distortion coefficients.
-PinholeCamera IntrinsicsFromOpenCvYaml(const std::string& bytes, const std::string& source) {
+// OpenCV's calibration files (YAML or XML) as one tree, read by
+// IntrinsicsFromOpenCvTree. The format: camera_matrix (or cameraMatrix, K,
+// M1, K1) as an opencv-matrix {rows, cols, dt, data}, image_width and
+// image_height (or imageSize [w, h]), optional distortion coefficients.
+// Neither form reaches cv::FileStorage: OpenCV 4.6's YAML parser dereferenced
+// null on one malformed file and its XML parser read past the end of
+// "<?xml n=" (both found by fuzz_text), so YAML is read with yaml-cpp and XML
+// with pugixml.
+YAML::Node ParseOpenCvYaml(const std::string& bytes, const std::string& source) {
   std::string text;  // without directives: OpenCV's "%YAML:1.0" is not YAML 1.2
   size_t start = 0;
   while (start < bytes.size()) {
@@ -168,19 +174,75 @@ PinholeCamera IntrinsicsFromOpenCvYaml(const std::string& bytes, const std::stri
     if (bytes[start] != '%') text.append(bytes, start, end - start).append("\n");
     start = end + 1;
   }
-  YAML::Node root;
   try {
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(source, fmt::format("not valid YAML (line {}: {})", e.mark.line + 1, e.msg));
   }
-  if (!root.IsMap()) throw InputError(source, "a calibration file must be a YAML mapping");
+}
+
+// One element of OpenCV's XML persistence as the node its YAML form gives:
+// child elements make a map (a sequence when they are all "_"), text makes a
+// scalar, or a sequence when it holds several words; an opencv-matrix's data
+// is always a sequence.
+YAML::Node XmlToNode(const pugi::xml_node& element, bool is_matrix_data, int depth, const std::string& source) {
+  if (depth > 16) throw InputError(source, "the XML nests more than 16 levels deep");
+  std::vector<pugi::xml_node> children;
+  for (const pugi::xml_node& child : element.children())
+    if (child.type() == pugi::node_element) children.push_back(child);
+  if (!children.empty()) {
+    const bool sequence = std::all_of(children.begin(), children.end(),
+                                      [](const pugi::xml_node& c) { return std::strcmp(c.name(), "_") == 0; });
+    const bool matrix = std::strcmp(element.attribute("type_id").value(), "opencv-matrix") == 0;
+    YAML::Node node(sequence ? YAML::NodeType::Sequence : YAML::NodeType::Map);
+    for (const pugi::xml_node& child : children) {
+      YAML::Node value = XmlToNode(child, matrix && std::strcmp(child.name(), "data") == 0, depth + 1, source);
+      if (sequence) {
+        node.push_back(value);
+      } else {
+        if (std::as_const(node)[child.name()])  // const: a lookup that adds no key
+          throw InputError(source, fmt::format("<{}> appears twice in <{}>", child.name(), element.name()));
+        node[child.name()] = value;
+      }
+    }
+    return node;
+  }
+  const std::string text = element.text().get();
+  std::vector<std::string> words;
+  if (!text.empty() && text.front() == '"') {
+    words.push_back(text);  // a quoted string stays whole
+  } else {
+    std::istringstream stream(text);
+    for (std::string word; stream >> word;) words.push_back(word);
+  }
+  if (words.size() == 1 && !is_matrix_data) return YAML::Node(words[0]);
+  YAML::Node node(YAML::NodeType::Sequence);
+  for (const std::string& word : words) node.push_back(word);
+  return node;
+}
+
+YAML::Node ParseOpenCvXml(const std::string& bytes, const std::string& source) {
+  pugi::xml_document document;
+  const pugi::xml_parse_result parsed = document.load_buffer(bytes.data(), bytes.size());
+  if (!parsed)
+    throw InputError(source, fmt::format("not valid XML (at byte {}: {})", parsed.offset, parsed.description()));
+  const pugi::xml_node storage = document.document_element();
+  if (std::strcmp(storage.name(), "opencv_storage") != 0)
+    throw InputError(source, fmt::format("the XML's root element is <{}>, not <opencv_storage>", storage.name()));
+  YAML::Node root = XmlToNode(storage, false, 0, source);
+  return root.IsMap() ? root : YAML::Node(YAML::NodeType::Map);
+}
+
+PinholeCamera IntrinsicsFromOpenCvTree(const YAML::Node& root, const std::string& source) {
+  if (!root.IsMap()) throw InputError(source, "a calibration file must be a mapping of names to values");
   try {
     const auto matrix = [&](const YAML::Node& node, const char* key, size_t max_elements) {
       if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] || !node["data"].IsSequence())
         throw InputError(source, fmt::format("'{}' is not an opencv-matrix with rows, cols and data", key));
       const long rows = node["rows"].as<long>(), cols = node["cols"].as<long>();
-      if (rows < 1 || cols < 1 || static_cast<size_t>(rows) * static_cast<size_t>(cols) > max_elements ||
+      // Each side bounded first, so that rows x cols cannot overflow.
+      const auto bounded = [&](long side) { return side >= 1 && static_cast<size_t>(side) <= max_elements; };
+      if (!bounded(rows) || !bounded(cols) || static_cast<size_t>(rows * cols) > max_elements ||
           node["data"].size() != static_cast<size_t>(rows * cols))
         throw InputError(source, fmt::format("'{}' claims a size that no calibration matrix has", key));
       std::vector<double> values;
@@ -252,77 +314,8 @@ PinholeCamera LoadIntrinsics(const std::filesystem::path& path) {
   }
   if (extension != ".yaml" && extension != ".yml" && extension != ".xml")
     throw InputError(source, fmt::format("unknown intrinsics format '{}' (expected .json, .yaml, .yml or .xml)", extension));
-  if (extension != ".xml") return IntrinsicsFromOpenCvYaml(bytes, source);
-  PinholeCamera camera;
-  try {
-    cv::FileStorage storage(bytes, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-    if (!storage.isOpened()) throw InputError(source, "OpenCV cannot parse it as a calibration file");
-    // OpenCV allocates rows x cols before it reads a matrix's data: check the
-    // claimed size first (a 48 GB allocation was found by fuzz_text).
-    const auto read_small_matrix = [&](const cv::FileNode& node, int max_elements, const char* key) {
-      const cv::FileNode rows = node["rows"], cols = node["cols"];
-      if (!rows.isInt() || !cols.isInt() || static_cast<int>(rows) < 1 || static_cast<int>(cols) < 1 ||
-          static_cast<int64_t>(static_cast<int>(rows)) * static_cast<int>(cols) > max_elements)
-        throw InputError(source, fmt::format("'{}' claims a size that no calibration matrix has", key));
-      cv::Mat m;
-      node >> m;
-      return m;
-    };
-    cv::Mat k;
-    for (const char* key : {"camera_matrix", "cameraMatrix", "K", "M1", "K1"}) {
-      const cv::FileNode node = storage[key];
-      if (!node.empty() && node.isMap()) {
-        k = read_small_matrix(node, 9, key);
-        break;
-      }
-    }
-    if (k.empty()) throw InputError(source, "no camera_matrix (or cameraMatrix, K) matrix");
-    if (k.rows != 3 || k.cols != 3) throw InputError(source, fmt::format("the camera matrix is {}x{}, not 3x3", k.rows, k.cols));
-    k.convertTo(k, CV_64F);
-    camera.fx = k.at<double>(0, 0);
-    camera.fy = k.at<double>(1, 1);
-    camera.cx = k.at<double>(0, 2);
-    camera.cy = k.at<double>(1, 2);
-    if (std::abs(k.at<double>(0, 1)) > 1e-9 * std::abs(camera.fx) || k.at<double>(1, 0) != 0.0 ||
-        k.at<double>(2, 0) != 0.0 || k.at<double>(2, 1) != 0.0 || k.at<double>(2, 2) != 1.0)
-      throw InputError(source, "the camera matrix has skew or is not of the form [fx 0 cx; 0 fy cy; 0 0 1]");
-    int width = 0, height = 0;
-    if (!storage["image_width"].empty() && !storage["image_height"].empty()) {
-      storage["image_width"] >> width;
-      storage["image_height"] >> height;
-    } else {
-      for (const char* key : {"imageSize", "image_size"}) {
-        const cv::FileNode node = storage[key];
-        if (node.isSeq() && node.size() == 2) {
-          width = static_cast<int>(node[0]);
-          height = static_cast<int>(node[1]);
-          break;
-        }
-      }
-    }
-    if (width <= 0 || height <= 0)
-      throw InputError(source, "no image size (image_width and image_height, or imageSize [w, h])");
-    camera.width = width;
-    camera.height = height;
-    for (const char* key : {"distortion_coefficients", "distCoeffs", "D", "D1"}) {
-      const cv::FileNode node = storage[key];
-      if (node.empty() || !node.isMap()) continue;
-      const cv::Mat d = read_small_matrix(node, 16, key);
-      if (!d.empty() && cv::norm(d) > 1e-9)
-        LogWarning("{}: nonzero distortion coefficients: futureloc assumes undistorted, rectified images", source);
-      break;
-    }
-  } catch (const InputError&) {
-    throw;
-  } catch (const cv::Exception& e) {
-    throw InputError(source, fmt::format("OpenCV cannot parse it: {}", e.msg));
-  } catch (const std::exception& e) {
-    // OpenCV's parser also lets standard exceptions out (a std::length_error
-    // on a malformed YAML line, found by fuzz_text).
-    throw InputError(source, fmt::format("OpenCV cannot parse it ({})", e.what()));
-  }
-  camera.Check(source);
-  return camera;
+  return IntrinsicsFromOpenCvTree(
+      extension == ".xml" ? ParseOpenCvXml(bytes, source) : ParseOpenCvYaml(bytes, source), source);
 }
 
 }  // namespace futureloc::predictor

@@ -282,6 +282,25 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
   }
 }
 
+// Faces as the parser left them, before any post-processing step reads them.
+void CheckFaces(const aiScene& ai, const std::string& source) {
+  for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
+    const aiMesh* mesh = ai.mMeshes[m];
+    if (!mesh) throw InputError(source, fmt::format("mesh {} is missing", m));
+    const std::string name =
+        mesh->mName.length > 0 ? fmt::format("mesh '{}'", mesh->mName.C_Str()) : fmt::format("mesh {}", m);
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices == 0 || !face.mIndices)
+        throw InputError(source, fmt::format("{}: face {} has no vertices", name, f));
+      for (unsigned i = 0; i < face.mNumIndices; ++i)
+        if (face.mIndices[i] >= mesh->mNumVertices)
+          throw InputError(source, fmt::format("{}: face {} refers to vertex {} of {}", name, f, face.mIndices[i],
+                                               mesh->mNumVertices));
+    }
+  }
+}
+
 }  // namespace
 
 void LoadOptions::Check() const {
@@ -334,15 +353,23 @@ Scene LoadScene(const fs::path& path, const LoadOptions& options) {
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
-  const unsigned flags =
-      aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_SortByPType | aiProcess_FindDegenerates;
-  const aiScene* ai = importer.ReadFile(path.string(), flags);
-  if (!ai) {
+  const auto import_failed = [&] {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "assimp could not read it";
     std::replace(why.begin(), why.end(), '\n', ' ');
-    throw InputError(source, "cannot import: " + why);
-  }
+    return InputError(source, "cannot import: " + why);
+  };
+  // Two passes: parse and validate, then our own face check, then the steps
+  // that change the meshes. Debian's assimp keeps its internal assertions,
+  // and Triangulate aborts the process on a face with no indices (a PLY face
+  // list of length 0, found by fuzz_mesh), which ValidateDataStructure lets
+  // through. assimp runs validation first either way, so the result is the
+  // same as one ReadFile with all the flags.
+  if (!importer.ReadFile(path.string(), aiProcess_ValidateDataStructure)) throw import_failed();
+  CheckFaces(*importer.GetScene(), source);
+  const aiScene* ai =
+      importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindDegenerates);
+  if (!ai) throw import_failed();
   if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) throw InputError(source, "the file describes an incomplete scene");
   if (!ai->mRootNode) throw InputError(source, "the file has no scene graph");
   if (ai->mFlags & AI_SCENE_FLAGS_VALIDATION_WARNING) LogWarning("{}: assimp reported validation warnings", source);

@@ -2,10 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <opencv2/core.hpp>
 
 #include "core/error.h"
 #include "core/file_io.h"
@@ -138,6 +146,86 @@ distortion_coefficients: !!opencv-matrix
   EXPECT_EQ(yaml.height, 960);
   EXPECT_DOUBLE_EQ(yaml.fx, 900.5);
   EXPECT_DOUBLE_EQ(yaml.cy, 480.7);
+}
+
+// Files as OpenCV's own writer makes them (the calibration sample's layout),
+// in both of its text forms: futureloc reads them without cv::FileStorage,
+// and must read the same camera from either.
+TEST(Intrinsics, OpenCvWrittenYamlAndXmlGiveTheSameCamera) {
+  const auto dir = testing::ScratchDir();
+  const cv::Mat k = (cv::Mat_<double>(3, 3) << 900.25, 0.0, 640.125, 0.0, 901.5, 480.75, 0.0, 0.0, 1.0);
+  const cv::Mat distortion = (cv::Mat_<double>(1, 5) << 0.0, 0.0, 0.0, 0.0, 0.0);
+  for (const char* name : {"written.yaml", "written.xml", "size_seq.xml"}) {
+    cv::FileStorage storage((dir / name).string(), cv::FileStorage::WRITE);
+    storage << "calibration_time" << "Wed 16 Dec 2026 12:00:00";
+    if (std::string(name) == "size_seq.xml") {
+      storage << "imageSize" << "[" << 1280 << 960 << "]";
+    } else {
+      storage << "image_width" << 1280 << "image_height" << 960;
+    }
+    storage << "views" << "[" << "{" << "id" << 1 << "}" << "{" << "id" << 2 << "}" << "]";
+    storage << "camera_matrix" << k << "distortion_coefficients" << distortion << "avg_reprojection_error" << 0.31;
+  }
+  const PinholeCamera yaml = LoadIntrinsics(dir / "written.yaml");
+  EXPECT_EQ(yaml.width, 1280);
+  EXPECT_EQ(yaml.height, 960);
+  EXPECT_EQ(yaml.fx, 900.25);
+  EXPECT_EQ(yaml.fy, 901.5);
+  EXPECT_EQ(yaml.cx, 640.125);
+  EXPECT_EQ(yaml.cy, 480.75);
+  for (const char* name : {"written.xml", "size_seq.xml"}) {
+    const PinholeCamera xml = LoadIntrinsics(dir / name);
+    EXPECT_EQ(xml.width, yaml.width) << name;
+    EXPECT_EQ(xml.height, yaml.height) << name;
+    EXPECT_EQ(xml.fx, yaml.fx) << name;
+    EXPECT_EQ(xml.fy, yaml.fy) << name;
+    EXPECT_EQ(xml.cx, yaml.cx) << name;
+    EXPECT_EQ(xml.cy, yaml.cy) << name;
+  }
+}
+
+TEST(Intrinsics, MalformedXmlNamesTheProblem) {
+  const auto dir = testing::ScratchDir();
+  const std::string matrix =
+      "<camera_matrix type_id=\"opencv-matrix\"><rows>3</rows><cols>3</cols><dt>d</dt>"
+      "<data>320. 0. 319.5 0. 320. 239.5 0. 0. 1.</data></camera_matrix>";
+  const std::string size = "<image_width>640</image_width><image_height>480</image_height>";
+  const auto storage = [](const std::string& body) {
+    return "<?xml version=\"1.0\"?>\n<opencv_storage>" + body + "</opencv_storage>\n";
+  };
+  testing::WriteTextFile(dir / "good.xml", storage(size + matrix));
+  EXPECT_EQ(LoadIntrinsics(dir / "good.xml").cx, 319.5);
+  std::string deep;
+  for (int i = 0; i < 40; ++i) deep.insert(0, "<a>").append("</a>");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // cv::FileStorage read past the end of this one (fuzz_text).
+      {"<?xml n=", "not valid xml"},
+      {"<?xml version=\"1.0\"?>\n<opencv_storage><image_width>640</image_width>", "not valid xml"},
+      {"<?xml version=\"1.0\"?>\n<calibration>" + size + matrix + "</calibration>", "<calibration>"},
+      {storage(size + matrix + "<image_width>320</image_width>"), "appears twice"},
+      {storage(size + "<camera_matrix type_id=\"opencv-matrix\"><rows>3</rows><cols>-</cols><dt>d</dt>"
+                      "<data>1 2 3</data></camera_matrix>"),
+       "wrong type"},
+      {storage(size + "<camera_matrix type_id=\"opencv-matrix\"><rows>3000000000</rows><cols>3000000000</cols>"
+                      "<dt>d</dt><data>1</data></camera_matrix>"),
+       "claims a size"},
+      {storage(size + "<camera_matrix type_id=\"opencv-matrix\"><rows>1</rows><cols>1</cols><dt>d</dt>"
+                      "<data>1</data></camera_matrix>"),
+       "not 3x3"},
+      {storage(size), "camera_matrix"},
+      {storage(matrix), "image size"},
+      {storage(size + matrix + deep), "16 levels"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const auto path = dir / fmt::format("bad_{}.xml", i);
+    testing::WriteTextFile(path, cases[i].first);
+    const std::string error = ErrorOf([&] { LoadIntrinsics(path); });
+    EXPECT_EQ(error.rfind(path.string() + ": ", 0), 0u) << "case " << i << ": " << error;
+    std::string lower = error;
+    std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
+    EXPECT_NE(lower.find(cases[i].second), std::string::npos) << "case " << i << ": " << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  }
 }
 
 TEST(Intrinsics, BadFilesNameTheProblem) {

@@ -86,6 +86,11 @@ std::vector<MalformedInput> WriteMalformedMeshes(const fs::path& dir, const std:
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" +
           std::string(64, '\0'),
       "claims 4000000000");
+  // A face list of length 0: assimp's Triangulate aborted the process on it.
+  add("empty_face.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 0 1\n0\n",
+      "face 0 has no vertices");
   add("bom.stl",
       "\xEF\xBB\xBFsolid a\nfacet normal 0 1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\n"
       "endloop\nendfacet\nendsolid a\n",
