@@ -283,21 +283,17 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
 }
 
 // Faces as the parser left them, before any post-processing step reads them.
+// Indices out of range are ValidateDataStructure's to report; an empty face
+// is not, and Triangulate asserts on it.
 void CheckFaces(const aiScene& ai, const std::string& source) {
   for (unsigned m = 0; m < ai.mNumMeshes; ++m) {
     const aiMesh* mesh = ai.mMeshes[m];
     if (!mesh) throw InputError(source, fmt::format("mesh {} is missing", m));
-    const std::string name =
-        mesh->mName.length > 0 ? fmt::format("mesh '{}'", mesh->mName.C_Str()) : fmt::format("mesh {}", m);
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices == 0 || !face.mIndices)
-        throw InputError(source, fmt::format("{}: face {} has no vertices", name, f));
-      for (unsigned i = 0; i < face.mNumIndices; ++i)
-        if (face.mIndices[i] >= mesh->mNumVertices)
-          throw InputError(source, fmt::format("{}: face {} refers to vertex {} of {}", name, f, face.mIndices[i],
-                                               mesh->mNumVertices));
-    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f)
+      if (mesh->mFaces[f].mNumIndices == 0 || !mesh->mFaces[f].mIndices)
+        throw InputError(source, mesh->mName.length > 0
+                                     ? fmt::format("mesh '{}': face {} has no vertices", mesh->mName.C_Str(), f)
+                                     : fmt::format("mesh {}: face {} has no vertices", m, f));
   }
 }
 
