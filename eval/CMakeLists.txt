@@ -5,6 +5,7 @@ futureloc_add_library(eval
   SOURCES
     analyses.cc
     bootstrap.cc
+    discovery.cc
     document.cc
     evaluation.cc
     frames.cc

@@ -8,10 +8,7 @@
 #include "core/color_map.h"
 #include "core/error.h"
 #include "core/image_io.h"
-#include "core/npy.h"
-#include "corpus/labels.h"
 #include "predictor/depth_input.h"
-#include "predictor/discovery.h"
 #include "predictor/figures.h"
 #include "predictor/ground_raster.h"
 
@@ -103,35 +100,6 @@ GazeAnalysis AnalyseGaze(const std::vector<EvalFrame>& frames) {
     for (double& v : g.pitch_histograms[b]) v = g.counts[b] ? v / static_cast<double>(g.counts[b]) : 0.0;
   }
   return g;
-}
-
-std::vector<ScoredCell> DiscoveryCells(const fs::path& corpus, const EvalFrame& f, const View& v,
-                                       const predictor::Prediction& p) {
-  using corpus::GroundLabel;
-  std::vector<ScoredCell> cells;
-  const NpyArray labels = ReadNpy(corpus / f.record.labels_ground, 1u << 20);
-  const predictor::GroundRaster raster;
-  if (labels.data.size() != static_cast<size_t>(raster.rows() * raster.columns()))
-    throw InputError(f.record.source, "labels_ground does not have the raster's size");
-  const Rigid3 est_from_camera = v.frame.ego_from_camera();
-  for (int r = 0; r < raster.rows(); ++r)
-    for (int c = 0; c < raster.columns(); ++c) {
-      const auto label =
-          static_cast<GroundLabel>(static_cast<uint8_t>(labels.data[static_cast<size_t>(r) * raster.columns() + c]));
-      if (label == GroundLabel::kOutsideView || label == GroundLabel::kVisible) continue;
-      const Eigen::Vector2d g = raster.CellCentre(c, r);
-      const Eigen::Vector3d q = est_from_camera * f.true_frame.CameraFromGround(g.x(), g.y());
-      cells.push_back({p.occluded.At(q.x(), q.z()), label == GroundLabel::kOccluded});
-    }
-  return cells;
-}
-
-DiscoveryScores ScoreDiscovery(const std::vector<ScoredCell>& cells, size_t frames, float psi_threshold) {
-  DiscoveryScores d;
-  d.frames = frames;
-  d.detection_rate = DetectionRate(cells, psi_threshold, &d.found);
-  d.curve = MeasurePrecisionRecall(cells);
-  return d;
 }
 
 Panel MakePanel(const fs::path& corpus, const EvalFrame& f, const View& v, const predictor::Prediction& p) {

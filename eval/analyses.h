@@ -1,7 +1,7 @@
 // The evaluation's analyses beside the precision tables: trajectory bases
 // (the paper's reconstruction-error figure), where people go relative to
-// where they look (its "Attention" figure), occluded space discovery against
-// exact labels, and the qualitative panels (its Figure 7).
+// where they look (its "Attention" figure), and the qualitative panels (its
+// Figure 7). Occluded space discovery is in eval/discovery.h.
 #pragma once
 
 #include <filesystem>
@@ -37,20 +37,6 @@ struct GazeAnalysis {
   std::vector<std::vector<double>> pitch_histograms;
 };
 GazeAnalysis AnalyseGaze(const std::vector<EvalFrame>& frames);
-
-struct DiscoveryScores {
-  size_t frames = 0;
-  double detection_rate = 0.0;  // at the threshold; NaN when nothing is detected
-  double found = 0.0;           // recall: occluded free cells detected / all in view
-  PrecisionRecall curve;
-};
-
-// psi against the exact labels: the cells of the true frame's raster in view
-// and not visible, each scored with psi at the same ground point of the
-// estimated frame `view` (docs/evaluation.md).
-std::vector<ScoredCell> DiscoveryCells(const std::filesystem::path& corpus, const EvalFrame& frame, const View& view,
-                                       const predictor::Prediction& prediction);
-DiscoveryScores ScoreDiscovery(const std::vector<ScoredCell>& cells, size_t frames, float psi_threshold);
 
 struct Panel {
   std::string name;  // "<unit> frame <n>"

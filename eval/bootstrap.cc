@@ -21,8 +21,9 @@ double Ratio(const std::vector<double>& numerator, const std::vector<double>& de
   return d > 0.0 ? n / d : std::nan("");
 }
 
-// The percentile interval of the finite resampled values.
-Interval Percentiles(double value, std::vector<double> samples, double confidence) {
+}  // namespace
+
+Interval PercentileInterval(double value, std::vector<double> samples, double confidence) {
   samples.erase(std::remove_if(samples.begin(), samples.end(), [](double v) { return !std::isfinite(v); }),
                 samples.end());
   Interval out{value, std::nan(""), std::nan("")};
@@ -39,6 +40,8 @@ Interval Percentiles(double value, std::vector<double> samples, double confidenc
   out.high = at(1.0 - tail);
   return out;
 }
+
+namespace {
 
 void RequireSize(const std::vector<double>& values, const BootstrapDraws& draws) {
   if (values.size() != draws.units()) throw Error("bootstrap: per-unit values do not match the drawn units");
@@ -71,7 +74,7 @@ Interval RatioInterval(const std::vector<double>& numerator, const std::vector<d
   std::vector<double> samples;
   samples.reserve(draws.counts().size());
   for (const auto& counts : draws.counts()) samples.push_back(Ratio(numerator, denominator, &counts));
-  return Percentiles(Ratio(numerator, denominator, nullptr), std::move(samples), draws.confidence());
+  return PercentileInterval(Ratio(numerator, denominator, nullptr), std::move(samples), draws.confidence());
 }
 
 Interval DifferenceInterval(const std::vector<double>& a_numerator, const std::vector<double>& a_denominator,
@@ -82,8 +85,8 @@ Interval DifferenceInterval(const std::vector<double>& a_numerator, const std::v
   samples.reserve(draws.counts().size());
   for (const auto& counts : draws.counts())
     samples.push_back(Ratio(a_numerator, a_denominator, &counts) - Ratio(b_numerator, b_denominator, &counts));
-  return Percentiles(Ratio(a_numerator, a_denominator, nullptr) - Ratio(b_numerator, b_denominator, nullptr),
-                     std::move(samples), draws.confidence());
+  return PercentileInterval(Ratio(a_numerator, a_denominator, nullptr) - Ratio(b_numerator, b_denominator, nullptr),
+                            std::move(samples), draws.confidence());
 }
 
 }  // namespace futureloc::eval

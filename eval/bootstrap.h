@@ -40,6 +40,10 @@ class BootstrapDraws {
   std::vector<std::vector<uint32_t>> counts_;
 };
 
+// The percentile interval of the finite resampled values around `value`
+// (NaN bounds when there are none or `value` is not finite).
+Interval PercentileInterval(double value, std::vector<double> samples, double confidence);
+
 // sum(numerator) / sum(denominator) over the units, with its interval.
 Interval RatioInterval(const std::vector<double>& numerator, const std::vector<double>& denominator,
                        const BootstrapDraws& draws);

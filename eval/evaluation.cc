@@ -10,6 +10,7 @@
 #include "core/log.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/resources.h"
 #include "core/stopwatch.h"
 #include "corpus/layout.h"
 #include "eval/methods/methods.h"
@@ -205,7 +206,8 @@ std::vector<size_t> PanelFrames(const EvalContext& c, int panels) {
 
 // Fractions, means and every reported cell's interval; the headline's
 // paired comparisons (pooled, k = 100).
-void FinishAll(EvaluationResult& result, const EvaluationOptions& options) {
+void FinishAll(EvaluationResult& result, const EvaluationOptions& options,
+               const std::map<std::string, DiscoveryTally>& tally_by_unit) {
   for (auto& [method, groups] : result.methods)
     for (auto& [group, scores] : groups) Finish(scores);
   for (auto& [source, methods] : result.ablation)
@@ -218,6 +220,20 @@ void FinishAll(EvaluationResult& result, const EvaluationOptions& options) {
   for (auto& [source, methods] : result.ablation)
     for (auto& [method, groups] : methods)
       for (auto& [group, scores] : groups) FillIntervals(scores, samples.at(group));
+  // Discovery: the environments and the pool with intervals over their walks
+  // (the same draws as precision), each family without.
+  for (const auto& [group, sample] : samples) {
+    std::vector<const DiscoveryTally*> walks;
+    for (const std::string& unit : sample.units())
+      if (tally_by_unit.count(unit)) walks.push_back(&tally_by_unit.at(unit));
+    if (walks.empty()) continue;
+    const bool complete = walks.size() == sample.units().size() && sample.resamplable();
+    result.discovery[group] = ScoreDiscovery(walks, complete ? &sample.draws() : nullptr);
+  }
+  std::map<std::string, std::vector<const DiscoveryTally*>> walks_of_family;
+  for (const auto& [unit, tally] : tally_by_unit) walks_of_family[result.unit_family.at(unit)].push_back(&tally);
+  for (const auto& [family, walks] : walks_of_family)
+    if (!result.discovery.count(family)) result.discovery[family] = ScoreDiscovery(walks, nullptr);
   // The paper's method against each other method, and its two EgoSpace rows against each other.
   const size_t column = ColumnOfK(100);
   for (const std::string& other : result.method_order) {
@@ -230,31 +246,29 @@ void FinishAll(EvaluationResult& result, const EvaluationOptions& options) {
 }
 
 // Every test frame of one fold through every method, scored in frame order;
-// psi's cells per family and environment; the panels (first fold).
+// occluded space discovery tallied per walk; the panels (first fold).
 void PredictAndScore(const EvalContext& c, const std::vector<const Method*>& methods, const EvaluationOptions& options,
                      bool panels, ProgressMeter& progress, EvaluationResult& result,
-                     std::map<std::string, std::vector<ScoredCell>>& cells_by, std::map<std::string, size_t>& frames_by) {
+                     std::map<std::string, DiscoveryTally>& tally_by_unit) {
   const double rate_hz = predictor::TrajectoryOptions().rate_hz;
   const std::vector<size_t> panel_frames = panels ? PanelFrames(c, options.panels) : std::vector<size_t>{};
   std::map<size_t, std::unique_ptr<predictor::Prediction>> panel_predictions;
   for (size_t first = 0; first < c.test.size(); first += kPredictionBatch) {
     const size_t count = std::min(kPredictionBatch, c.test.size() - first);
     std::vector<TestOutcome> outcomes(count);
-    std::vector<std::vector<ScoredCell>> cells(count);
+    std::vector<DiscoveryTally> tallies(count);
     ParallelFor(count, c.threads, [&](size_t j) {
       const size_t i = first + j;
       outcomes[j] = PredictFrame(c, methods, i);
       if (outcomes[j].discovery_prediction)
-        cells[j] = DiscoveryCells(c.corpus, *c.test[i], c.TestView(c.main_source, i), *outcomes[j].discovery_prediction);
+        TallyDiscovery(c.corpus, *c.test[i], c.TestView(c.main_source, i), *outcomes[j].discovery_prediction,
+                       options.psi_threshold, tallies[j]);
     });
     for (size_t j = 0; j < count; ++j) {
       const size_t i = first + j;
       const EvalFrame& f = *c.test[i];
       Score(f, outcomes[j], options, rate_hz, result);
-      for (const std::string& key : {f.family, std::string(f.indoor ? "indoor" : "outdoor"), std::string("all")}) {
-        cells_by[key].insert(cells_by[key].end(), cells[j].begin(), cells[j].end());
-        ++frames_by[key];
-      }
+      tally_by_unit[UnitOf(f)].Add(tallies[j]);
       if (outcomes[j].discovery_prediction && std::count(panel_frames.begin(), panel_frames.end(), i))
         panel_predictions[i] = std::move(outcomes[j].discovery_prediction);
     }
@@ -339,6 +353,11 @@ const predictor::Model& EvalContext::ModelFor(const std::string& source, bool in
   return ModelOf(source, CategoryOf(indoor));
 }
 
+void EvaluationResult::AddStage(const std::string& stage, double stage_seconds, size_t peak) {
+  seconds.emplace_back(stage, stage_seconds);
+  peak_bytes.emplace_back(stage, peak ? peak : PeakResidentBytes());
+}
+
 double EvaluationResult::Seconds(const std::string& stage) const {
   for (const auto& [name, stage_seconds] : seconds)
     if (name == stage) return stage_seconds;
@@ -383,11 +402,11 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
   result.split = result.folds.front();
   const std::vector<std::string> sources = UsableSources(options, config, images, result);
   result.main_source = sources.front();
-  result.seconds.emplace_back("reading", stage.Seconds());
+  result.AddStage("reading", stage.Seconds());
 
   stage.Restart();
   const std::map<std::string, std::vector<View>> views = ComputeViews(corpus, frames, sources, config, options.threads);
-  result.seconds.emplace_back("views", stage.Seconds());
+  result.AddStage("views", stage.Seconds());
 
   size_t planned = 0;
   std::vector<EvalContext> contexts(result.folds.size());
@@ -404,7 +423,10 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
     FramesOfSplit(frames, result.folds[f], points, c, f == 0 ? &result.short_future_frames : nullptr);
     PointViews(c, frames, views);
     planned += c.test.size();
-    for (const EvalFrame* t : c.test) result.unit_is_indoor[UnitOf(*t)] = t->indoor;
+    for (const EvalFrame* t : c.test) {
+      result.unit_is_indoor[UnitOf(*t)] = t->indoor;
+      result.unit_family[UnitOf(*t)] = t->family;
+    }
     for (const auto& [source, of] : c.test_views)
       for (const View* v : of) {
         if (v->disparity) result.disparity[source].Add(*v->disparity);
@@ -424,22 +446,23 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
   result.gaze_histograms = std::move(gaze.histograms);
   result.gaze_counts = std::move(gaze.counts);
   result.gaze_pitch_histograms = std::move(gaze.pitch_histograms);
-  result.seconds.emplace_back("bases_and_gaze", stage.Seconds());
+  result.AddStage("bases_and_gaze", stage.Seconds());
 
   stage.Restart();
   ChooseProximityWeight(frames, views, contexts.front(), options, points, result);
   for (EvalContext& c : contexts) c.proximity_weight = result.proximity_weight;
-  result.seconds.emplace_back("validation", stage.Seconds());
+  result.AddStage("validation", stage.Seconds());
 
   double training = 0.0, preparation = 0.0, prediction = 0.0;
-  std::map<std::string, std::vector<ScoredCell>> cells_by;
-  std::map<std::string, size_t> frames_by;
+  size_t training_peak = 0, preparation_peak = 0;
+  std::map<std::string, DiscoveryTally> tally_by_unit;
   ProgressMeter progress(planned, "test frames");
   for (size_t f = 0; f < contexts.size(); ++f) {
     EvalContext& c = contexts[f];
     stage.Restart();
     TrainModels(c, points, options.mixed_ablation);
     training += stage.Seconds();
+    training_peak = PeakResidentBytes();
     if (f == 0) {
       result.straight_speed = c.straight_speed;
       const predictor::Model& main_model = c.ModelFor(c.main_source, c.test.front()->indoor);
@@ -473,27 +496,27 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
       }
     }
     preparation += stage.Seconds();
+    preparation_peak = PeakResidentBytes();
 
     stage.Restart();
-    PredictAndScore(c, methods, options, f == 0, progress, result, cells_by, frames_by);
+    PredictAndScore(c, methods, options, f == 0, progress, result, tally_by_unit);
     prediction += stage.Seconds();
   }
   progress.Finish();
-  result.seconds.emplace_back("training", training);
-  result.seconds.emplace_back("method_preparation", preparation);
-  result.seconds.emplace_back("prediction", prediction);
+  result.AddStage("training", training, training_peak);
+  result.AddStage("method_preparation", preparation, preparation_peak);
+  result.AddStage("prediction", prediction);
 
   stage.Restart();
-  for (const auto& [key, key_cells] : cells_by) result.discovery[key] = ScoreDiscovery(key_cells, frames_by[key], options.psi_threshold);
-  FinishAll(result, options);
+  FinishAll(result, options, tally_by_unit);
   for (size_t j = 0; j < extra.size(); ++j) {
     const MethodScores& s = result.methods.at(extra[j]->name()).at("all");
     result.method_notes[extra[j]->name()] = fmt::format("scored from {}: predictions for {} of its {} test frames; the others "
                                                  "count as misses",
                                                  options.extra_methods[j], s.predicted, s.frames);
   }
-  result.seconds.emplace_back("scoring_and_intervals", stage.Seconds());
-  result.seconds.emplace_back("total", total.Seconds());
+  result.AddStage("scoring_and_intervals", stage.Seconds());
+  result.AddStage("total", total.Seconds());
   return result;
 }
 
@@ -501,8 +524,9 @@ DiscoveryScores EvaluateDiscovery(const fs::path& corpus, const predictor::Model
   options.Check();
   const corpus::CorpusConfig config = corpus::ReadCorpusDirectoryConfig(corpus);
   const std::vector<EvalFrame> frames = ReadEvalFrames(corpus);
-  std::vector<std::vector<ScoredCell>> cells(frames.size());
+  std::vector<DiscoveryTally> tallies(frames.size());
   ParallelFor(frames.size(), options.threads, [&](size_t i) {
+    if (static_cast<int>(frames[i].truth.size()) < predictor::TrajectoryOptions().Points()) return;
     const View v = ViewOf(corpus, frames[i], "stereo", config, false);
     if (!v.ok) return;
     predictor::Prediction p;
@@ -511,11 +535,19 @@ DiscoveryScores EvaluateDiscovery(const fs::path& corpus, const predictor::Model
     predictor::PredictOptions po;
     po.k = options.k_max;
     predictor::PredictFromEgoSpace(model, v.map, v.frame.pitch, po, &p);
-    cells[i] = DiscoveryCells(corpus, frames[i], v, p);
+    TallyDiscovery(corpus, frames[i], v, p, options.psi_threshold, tallies[i]);
   });
-  std::vector<ScoredCell> all;
-  for (const auto& c : cells) all.insert(all.end(), c.begin(), c.end());
-  return ScoreDiscovery(all, frames.size(), options.psi_threshold);
+  // Walks in order, each resampled within its environment.
+  std::map<std::string, DiscoveryTally> tally_by_unit;
+  std::map<std::string, bool> unit_is_indoor;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    tally_by_unit[UnitOf(frames[i])].Add(tallies[i]);
+    unit_is_indoor[UnitOf(frames[i])] = frames[i].indoor;
+  }
+  const GroupSample sample(unit_is_indoor, options.bootstrap, "all");
+  std::vector<const DiscoveryTally*> walks;
+  for (const std::string& unit : sample.units()) walks.push_back(&tally_by_unit.at(unit));
+  return ScoreDiscovery(walks, sample.resamplable() ? &sample.draws() : nullptr);
 }
 
 nlohmann::json KeyMetrics(const EvaluationResult& r) {
@@ -555,6 +587,9 @@ nlohmann::json KeyMetrics(const EvaluationResult& r) {
   for (const auto& [key, d] : r.discovery) {
     if (std::isfinite(d.detection_rate)) m[fmt::format("discovery/{}/detection_rate", key)] = d.detection_rate;
     m[fmt::format("discovery/{}/average_precision", key)] = d.curve.average_precision;
+    for (int k = 1; k < kNumDetectors; ++k)
+      m[fmt::format("discovery/{}/{}/average_precision", key, DetectorName(static_cast<Detector>(k)))] =
+          d.detectors[k].average_precision.value;
   }
   m["bases/pca_components_99"] = r.pca_components_99;
   m["frames/test"] = r.test_frames;

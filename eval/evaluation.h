@@ -14,6 +14,7 @@
 
 #include "eval/analyses.h"
 #include "eval/bootstrap.h"
+#include "eval/discovery.h"
 #include "eval/frames.h"
 #include "eval/method.h"
 #include "eval/scoring.h"
@@ -64,6 +65,7 @@ struct EvaluationResult {
   SceneSplit split;                // the first (or only) fold's
   std::vector<SceneSplit> folds;   // every fold's split (one without cross-validation)
   std::map<std::string, bool> unit_is_indoor;  // every test unit
+  std::map<std::string, std::string> unit_family;
   std::map<std::string, double> straight_speed;  // category -> going straight's speed, m/s (first fold)
   std::string main_source;
   std::map<std::string, std::string> notes;  // what was skipped and why
@@ -96,6 +98,11 @@ struct EvaluationResult {
   size_t validation_frames = 0;
   // Stage timings in pipeline order, the total last.
   std::vector<std::pair<std::string, double>> seconds;
+  // The process's peak resident set at each stage's end (bytes; the first
+  // fold's for training and preparation), in the order of `seconds`.
+  std::vector<std::pair<std::string, size_t>> peak_bytes;
+  // Appends a stage's time and the peak so far (or `peak`, when given).
+  void AddStage(const std::string& stage, double stage_seconds, size_t peak = 0);
   double Seconds(const std::string& stage) const;
   int model_components = 0;
   double model_explained = 0.0;

@@ -468,30 +468,109 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
       "Cells of the 0.2 m ground raster inside the field of view that are not visible; a detection is psi >= {} m; "
       "it is true when the cell is occluded free ground (the rest is occupied or off the scene). The paper judged "
       "its detections by hand; here every cell has an exact label. 'Found' is the share of occluded free ground "
-      "detected.",
-      options.psi_threshold));
+      "detected. Brackets: {:.0f}% intervals over test walks (environments and the pool; a family has too few "
+      "walks). AP is the step-wise area under the precision/recall curve over {} score bins (2 mm of psi).",
+      options.psi_threshold, 100.0 * options.bootstrap.confidence, kScoreBins));
   {
     std::vector<std::vector<std::string>> rows;
     const std::map<std::string, double> paper = {{"mall", 0.5882}, {"grocery", 0.2371}, {"showroom", 0.3937},
                                                  {"park", 0.6234}, {"busstop", 0.6593}, {"street", 0.6338}};
     for (const auto& [key, d] : r.discovery) {
       const auto p = paper.find(key);
-      rows.push_back({key,
-                      FormatNumber(d.detection_rate) + (p != paper.end() ? fmt::format(" ({:.4f})", p->second) : ""),
-                      FormatNumber(d.found), FormatNumber(d.curve.average_precision), std::to_string(d.curve.positives),
-                      std::to_string(d.curve.cells), std::to_string(d.frames)});
+      const DetectorScores& psi = d.detectors[0];
+      rows.push_back(
+          {key, FormatInterval(psi.detection_rate) + (p != paper.end() ? fmt::format(" ({:.4f})", p->second) : ""),
+           FormatInterval(psi.found), FormatInterval(psi.average_precision), std::to_string(d.curve.positives),
+           std::to_string(d.curve.cells), std::to_string(d.frames)});
     }
     doc.Table({"Scenes", "Detection rate (paper)", "Found", "AP", "occluded cells", "hidden cells", "frames"}, rows);
-    LinePlot plot;
-    plot.title = "psi: precision against recall of occluded free ground";
-    plot.x_label = "recall";
-    plot.y_label = "precision";
-    int c = 0;
+  }
+  if (r.discovery.count("all")) {
+    const DiscoveryScores& all = r.discovery.at("all");
+    doc.Paragraph(
+        "psi against reference detectors on the same cells. *Nearest hidden cell first* ranks every hidden cell "
+        "by its distance from the wearer; *free ground continues* ranks it by its distance to the nearest ground "
+        "the estimated EgoSpace map sees as free (free space assumed to go on behind the occluder); neither knows "
+        "where people walk. *psi from the true future* is psi's formula on the one true trajectory: the precision psi "
+        "could reach with a perfect prediction. 'Precision at psi's recall' compares them where psi operates. 'psi's "
+        "AP advantage' is AP(psi) minus the row's AP, paired over the same resampled walks.");
+    std::vector<std::vector<std::string>> rows;
     for (const std::string key : {"indoor", "outdoor", "all"}) {
       if (!r.discovery.count(key)) continue;
-      const PrecisionRecall& pr = r.discovery.at(key).curve;
-      plot.series.push_back({fmt::format("{} (AP {})", key, FormatNumber(pr.average_precision)), pr.recall,
-                             pr.precision, PlotColour(c++)});
+      const DiscoveryScores& d = r.discovery.at(key);
+      for (int k = 0; k < kNumDetectors; ++k) {
+        const DetectorScores& ds = d.detectors[k];
+        rows.push_back({key, DetectorTitle(static_cast<Detector>(k)), FormatInterval(ds.average_precision),
+                        FormatInterval(ds.precision_at_psi_recall),
+                        DetectorHasThreshold(static_cast<Detector>(k)) ? FormatInterval(ds.detection_rate) : "-",
+                        DetectorHasThreshold(static_cast<Detector>(k)) ? FormatInterval(ds.found) : "-",
+                        k == 0 ? "-" : FormatInterval(ds.psi_advantage)});
+      }
+    }
+    doc.Table(
+        {"Scenes", "Detector", "AP", "Precision at psi's recall", "Detection rate", "Found", "psi's AP advantage"},
+        rows);
+    std::string verdicts;
+    for (const int k : {static_cast<int>(Detector::kNearestHidden), static_cast<int>(Detector::kFreeContinues)}) {
+      const Interval& a = all.detectors[k].psi_advantage;
+      const std::string other = DetectorTitle(static_cast<Detector>(k));
+      std::string line;
+      if (!std::isfinite(a.value))
+        line = fmt::format("psi against {}: no figure.", other);
+      else if (!std::isfinite(a.low))
+        line = fmt::format(
+            "psi and {} are not distinguishable on this corpus (AP difference {:+.3f}, no interval: "
+            "too few test walks to resample).",
+            other, a.value);
+      else if (a.low > 0.0)
+        line = fmt::format("psi ranks occluded free ground better than {} (AP {:+.3f} [{:+.3f}, {:+.3f}]).", other,
+                           a.value, a.low, a.high);
+      else if (a.high < 0.0)
+        line = fmt::format("{} ranks occluded free ground better than psi (AP {:+.3f} [{:+.3f}, {:+.3f}] for psi).",
+                           other, a.value, a.low, a.high);
+      else
+        line =
+            fmt::format("psi and {} are not distinguishable on this corpus (AP difference {:+.3f} [{:+.3f}, {:+.3f}]).",
+                        other, a.value, a.low, a.high);
+      verdicts += (verdicts.empty() ? "" : " ") + line;
+    }
+    // The reference is one trajectory: its psi is high where it is high, and
+    // it finds only the ground along that path, so its AP (over all occluded
+    // free ground) is no bound on psi's; its detection rate is the figure to read.
+    const DetectorScores& truth = all.detectors[static_cast<int>(Detector::kTrueFuturePsi)];
+    if (std::isfinite(truth.detection_rate.value))
+      verdicts += fmt::format(
+          " From the true future alone, psi's detection rate is {} (psi from the predictions: {}), finding {} of the "
+          "occluded free ground (psi: {}): one trajectory sees only the ground along its path, so its AP over all "
+          "occluded free ground is no bound on psi's; the detection rate is what a perfect prediction would give.",
+          FormatInterval(truth.detection_rate), FormatInterval(all.detectors[0].detection_rate),
+          FormatInterval(truth.found), FormatInterval(all.detectors[0].found));
+    doc.Paragraph(verdicts);
+    // Where psi's detections fall.
+    std::vector<std::vector<std::string>> where;
+    for (const std::string key : {"indoor", "outdoor", "all"}) {
+      if (!r.discovery.count(key)) continue;
+      const DiscoveryScores& d = r.discovery.at(key);
+      where.push_back({key, FormatNumber(d.psi_detection_share[static_cast<size_t>(corpus::GroundLabel::kOccluded)]),
+                       FormatNumber(d.psi_detection_share[static_cast<size_t>(corpus::GroundLabel::kOccupied)]),
+                       FormatNumber(d.psi_detection_share[static_cast<size_t>(corpus::GroundLabel::kNoGround)]),
+                       FormatNumber(d.psi_detection_share[static_cast<size_t>(corpus::GroundLabel::kVisible)])});
+    }
+    doc.Paragraph(
+        "Where psi's detections fall (shares of all cells in view with psi at or above the threshold): occluded "
+        "free ground is right; an occupied footprint (under furniture, shelves, walls, people) or ground beyond the "
+        "scene is a false detection; visible ground is not scored above, but a detection there is psi spilling "
+        "over ground the wearer already sees.");
+    doc.Table({"Scenes", "occluded free (true)", "occupied footprint", "beyond the scene", "visible ground"}, where);
+    LinePlot plot;
+    plot.title = "Occluded free ground: precision against recall (all test frames)";
+    plot.x_label = "recall";
+    plot.y_label = "precision";
+    for (int k = 0; k < kNumDetectors; ++k) {
+      const PrecisionRecall& pr = all.detectors[k].curve;
+      plot.series.push_back(
+          {fmt::format("{} (AP {})", DetectorName(static_cast<Detector>(k)), FormatNumber(pr.average_precision)),
+           pr.recall, pr.precision, PlotColour(k)});
     }
     doc.Plot("discovery_pr.png", plot, plot.title);
   }
@@ -516,9 +595,11 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
   doc.Heading(2, "Timing");
   {
     std::vector<std::vector<std::string>> rows;
-    for (const auto& [stage, seconds] : r.seconds)
-      rows.push_back({stage, FormatNumber(seconds, 1)});  // pipeline order, total last
-    doc.Table({"Stage", "seconds"}, rows);
+    for (size_t i = 0; i < r.seconds.size(); ++i)  // pipeline order, total last
+      rows.push_back(
+          {r.seconds[i].first, FormatNumber(r.seconds[i].second, 1),
+           i < r.peak_bytes.size() ? fmt::format("{:.0f}", static_cast<double>(r.peak_bytes[i].second) / 1e6) : "n/a"});
+    doc.Table({"Stage", "seconds", "peak memory so far, MB"}, rows);
   }
   doc.Write("futureloc evaluation report");
   AtomicWriteFile(output / "metrics.json", KeyMetrics(r).dump(2) + "\n");

@@ -98,7 +98,8 @@ void WriteStressReport(const StressOptions& o, const std::vector<StressSweep>& s
     plot.x_min = sweep.points.front().value;
     plot.x_max = sweep.points.back().value;
     PlotSeries rate{"detection rate", {}, {}, PlotColour(0)}, ap{"AP", {}, {}, PlotColour(1)},
-        found{"found", {}, {}, PlotColour(2)};
+        found{"found", {}, {}, PlotColour(2)}, nearest{"AP, nearest hidden first", {}, {}, PlotColour(3)},
+        continues{"AP, free ground continues", {}, {}, PlotColour(4)};
     std::vector<std::vector<std::string>> rows;
     for (const StressPoint& p : sweep.points) {
       const DiscoveryScores& d = p.scores;
@@ -110,16 +111,31 @@ void WriteStressReport(const StressOptions& o, const std::vector<StressSweep>& s
            {"found", d.found},
            {"average_precision", d.curve.average_precision},
            {"occluded_cells", d.curve.positives}});
-      rows.push_back({fmt::format("{}", p.value), std::to_string(d.frames), FormatNumber(d.detection_rate),
-                      FormatNumber(d.found), FormatNumber(d.curve.average_precision),
-                      std::to_string(d.curve.positives)});
-      for (PlotSeries* series : {&rate, &ap, &found}) series->x.push_back(p.value);
+      std::vector<std::string> row = {fmt::format("{}", p.value), std::to_string(d.frames),
+                                      FormatNumber(d.detection_rate), FormatNumber(d.found)};
+      // psi and the reference detectors on the same cells (docs/evaluation.md), each AP with its interval over walks.
+      for (int k = 0; k < kNumDetectors; ++k) {
+        const Interval& detector_ap = d.detectors[k].average_precision;
+        results[sweep.key].back()[fmt::format("{}_average_precision", DetectorName(static_cast<Detector>(k)))] =
+            std::isfinite(detector_ap.value) ? nlohmann::json(detector_ap.value) : nlohmann::json(nullptr);
+        row.push_back(std::isfinite(detector_ap.low)
+                          ? fmt::format("{} [{}, {}]", FormatNumber(detector_ap.value), FormatNumber(detector_ap.low),
+                                        FormatNumber(detector_ap.high))
+                          : FormatNumber(detector_ap.value));
+      }
+      row.push_back(std::to_string(d.curve.positives));
+      rows.push_back(std::move(row));
+      for (PlotSeries* series : {&rate, &ap, &found, &nearest, &continues}) series->x.push_back(p.value);
+      nearest.y.push_back(d.detectors[static_cast<int>(Detector::kNearestHidden)].average_precision.value);
+      continues.y.push_back(d.detectors[static_cast<int>(Detector::kFreeContinues)].average_precision.value);
       rate.y.push_back(d.detection_rate);
       ap.y.push_back(d.curve.average_precision);
       found.y.push_back(d.found);
     }
-    doc.Table({sweep.key, "frames", "detection rate", "found", "AP", "occluded cells"}, rows);
-    plot.series = {rate, ap, found};
+    doc.Table({sweep.key, "frames", "detection rate", "found", "AP of psi", "AP, nearest hidden first",
+               "AP, free ground continues", "AP, psi from the true future", "occluded cells"},
+              rows);
+    plot.series = {rate, ap, found, nearest, continues};
     doc.Plot(fmt::format("stress_{}.png", sweep.key), plot, plot.title);
   }
   AtomicWriteFile(o.output / "stress.json", results.dump(2) + "\n");

@@ -1,6 +1,7 @@
 set(EVAL_TEST_DEPS futureloc::eval futureloc_test_scenes)
 futureloc_add_test(eval metrics DEPS ${EVAL_TEST_DEPS})
 futureloc_add_test(eval bootstrap DEPS futureloc::eval)
+futureloc_add_test(eval discovery DEPS futureloc::eval)
 futureloc_add_test(eval evaluation DEPS ${EVAL_TEST_DEPS})
 futureloc_add_test(eval methods DEPS futureloc::eval futureloc_test_training)
 

@@ -146,7 +146,31 @@ TEST(Evaluation, EveryMethodIsScoredOnTestScenesOnly) {
     EXPECT_LE(d.Density(), 1.0);
     EXPECT_LT(d.Bad1(), 0.5) << source;
   }
-  EXPECT_TRUE(result.discovery.count("all"));
+  ASSERT_TRUE(result.discovery.count("all"));
+  // psi and the reference detectors score the same hidden cells; the ranking
+  // ones detect every cell at their lowest score, so their curve ends at
+  // recall 1 with the share of occluded free ground as its precision.
+  const DiscoveryScores& d = result.discovery.at("all");
+  ASSERT_GT(d.curve.positives, 0u);
+  for (int k = 0; k < kNumDetectors; ++k) {
+    EXPECT_EQ(d.detectors[k].curve.cells, d.curve.cells) << DetectorName(static_cast<Detector>(k));
+    EXPECT_EQ(d.detectors[k].curve.positives, d.curve.positives);
+    EXPECT_GE(d.detectors[k].average_precision.value, 0.0);
+    EXPECT_LE(d.detectors[k].average_precision.value, 1.0);
+  }
+  for (const Detector k : {Detector::kNearestHidden, Detector::kFreeContinues}) {
+    const PrecisionRecall& pr = d.detectors[static_cast<int>(k)].curve;
+    ASSERT_FALSE(pr.recall.empty());
+    EXPECT_DOUBLE_EQ(pr.recall.back(), 1.0);
+    EXPECT_DOUBLE_EQ(pr.precision.back(), static_cast<double>(d.curve.positives) / static_cast<double>(d.curve.cells));
+  }
+  double shares = 0.0;
+  for (const double share : d.psi_detection_share) shares += std::isfinite(share) ? share : 0.0;
+  if (std::isfinite(d.detection_rate)) {
+    EXPECT_NEAR(shares, 1.0, 1e-9);
+  }
+  // psi's detection rate is its share of detections on occluded free ground among the scored (hidden) ones.
+  EXPECT_EQ(d.detectors[0].detection_rate.value, d.detection_rate);
   EXPECT_EQ(result.panels.size(), 2u);
 }
 
