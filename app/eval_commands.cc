@@ -149,6 +149,8 @@ void RegisterEvalCommands(CLI::App& app, Action& action) {
   cmd->add_flag("--mixed-model", f->options.mixed_model,
                 "one model for indoor and outdoor walks together (default: one per environment, as the paper)");
   cmd->add_flag("!--no-mixed-ablation", f->options.mixed_ablation, "skip the ablation row with the mixed model");
+  cmd->add_flag("--grid-sweep", f->options.grid_sweep,
+                "sweep the EgoSpace grid (rings, r_max, angles) on the validation scenes (full corpora)");
   cmd->add_option("--resamples", f->options.bootstrap.resamples, "bootstrap resamples over test walks")->capture_default_str();
   cmd->add_option("--bootstrap-seed", f->options.bootstrap.seed, "seed of the bootstrap")->check(kSeed)->capture_default_str();
   cmd->add_option("--depth-sources", f->sources, "depth sources, the first for the main tables: stereo, exact, dp")

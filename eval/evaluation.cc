@@ -151,7 +151,9 @@ void TrainModels(EvalContext& c, int points, bool mixed_ablation) {
         samples.push_back(std::move(sample));
       }
       if (samples.empty()) continue;  // an environment without training frames is not tested either
-      c.models.emplace(EvalContext::ModelKey(s, category), predictor::Model::Train(samples, predictor::ModelOptions()));
+      predictor::ModelOptions model_options;
+      model_options.egospace = c.egospace_grid;
+      c.models.emplace(EvalContext::ModelKey(s, category), predictor::Model::Train(samples, model_options));
     }
   const double horizon_s = predictor::TrajectoryOptions().horizon_s;
   for (const std::string category : {"indoor", "outdoor", "mixed"}) c.straight_speed[category] = MedianMovingSpeed(c.train, category, c, horizon_s);
@@ -339,6 +341,136 @@ void ChooseProximityWeight(const std::vector<EvalFrame>& frames, const std::map<
   }
 }
 
+// The grids the sweep tries: the default first (ties keep it), then more
+// rings, a nearer and a farther r_max, and more angular samples.
+std::vector<predictor::EgoSpaceOptions> GridCandidates() {
+  std::vector<predictor::EgoSpaceOptions> grids(1);
+  for (const int rings : {48, 64}) {
+    grids.emplace_back();
+    grids.back().radial_samples = rings;
+  }
+  for (const double r_max : {15.0, 30.0}) {
+    grids.emplace_back();
+    grids.back().r_max = r_max;
+  }
+  grids.emplace_back();
+  grids.back().angular_samples = 48;
+  return grids;
+}
+
+// The EgoSpace grid, swept on the first fold's validation scenes as the
+// proximity weight is: models trained on its other training scenes with
+// each grid's maps (computed again from the stored depth), EgoSpace w/ opt.
+// scored on the validation frames. A candidate replaces the default only
+// when it is better in the mean of the three windows and its paired
+// difference against the default excludes zero in at least one window
+// without being below zero in any (docs/evaluation.md). No test frame is used.
+void SweepGrid(const std::vector<EvalFrame>& frames, const EvalContext& base, const EvaluationOptions& options,
+               int points, EvaluationResult& result) {
+  if (!options.grid_sweep) return;
+  if (!base.images) {
+    result.notes["grid_sweep"] = "the grid sweep needs a full corpus: a features-only corpus keeps no depth images";
+    return;
+  }
+  SceneSplit validation_split;
+  validation_split.train = result.split.train;
+  validation_split.test = result.split.validation;
+  EvalContext v;
+  v.corpus = base.corpus;
+  v.config = base.config;
+  v.images = base.images;
+  v.k_max = base.k_max;
+  v.threads = base.threads;
+  v.mixed_model = base.mixed_model;
+  v.sources = {base.main_source};
+  v.main_source = base.main_source;
+  if (!validation_split.test.empty()) FramesOfSplit(frames, validation_split, points, v, nullptr);
+  if (v.test.empty() || v.train.empty()) {
+    result.notes["grid_sweep"] = "the split has no validation scenes: no grid sweep";
+    return;
+  }
+  std::map<std::string, bool> unit_is_indoor;
+  for (const EvalFrame* f : v.test) unit_is_indoor[UnitOf(*f)] = f->indoor;
+  const GroupSample sample(unit_is_indoor, options.bootstrap, "grid");
+  const auto method = MakeEgoSpace(true);
+  // The largest k of the report's fixed columns within -k (intervals exist for those).
+  int k = 1;
+  for (const int candidate : {5, 10, 30, 60, 100})
+    if (candidate <= options.k_max) k = candidate;
+  const double rate_hz = predictor::TrajectoryOptions().rate_hz;
+  std::vector<MethodScores> scores;
+  for (const predictor::EgoSpaceOptions& grid : GridCandidates()) {
+    // Every frame of both sides on this grid; the rest stay empty (not ok).
+    std::map<std::string, std::vector<View>> views_of;  // outlives the context, which points into it
+    std::vector<View>& views = views_of[v.main_source];
+    views.resize(frames.size());
+    std::vector<size_t> needed;
+    for (const EvalFrame* f : v.train) needed.push_back(static_cast<size_t>(f - frames.data()));
+    for (const EvalFrame* f : v.test) needed.push_back(static_cast<size_t>(f - frames.data()));
+    ParallelFor(needed.size(), v.threads,
+                [&](size_t j) { views[needed[j]] = ViewOnGrid(v.corpus, frames[needed[j]], v.main_source, grid); });
+    EvalContext c = v;
+    c.egospace_grid = grid;
+    c.train_views.clear();
+    c.test_views.clear();
+    c.models.clear();
+    PointViews(c, frames, views_of);
+    TrainModels(c, points, false);
+    std::vector<MethodOutput> outputs(c.test.size());
+    std::vector<double> retrieval_ms(c.test.size(), 0.0), optimisation_ms(c.test.size(), 0.0);
+    ParallelFor(c.test.size(), c.threads, [&](size_t i) {
+      if (!c.models.count(EvalContext::ModelKey(c.main_source, c.CategoryOf(c.test[i]->indoor)))) return;
+      MethodResult r = method->Predict(c, i, c.main_source, true);
+      outputs[i] = std::move(r.output);
+      if (r.prediction) {
+        retrieval_ms[i] = r.prediction->times.retrieval_ms;
+        optimisation_ms[i] = r.prediction->times.optimisation_ms;
+      }
+    });
+    MethodScores s;
+    for (size_t i = 0; i < c.test.size(); ++i)
+      Accumulate(s, outputs[i], c.test[i]->truth, c.test[i]->record.future_camera, UnitOf(*c.test[i]), options.k_max,
+                 options.epsilon_m, rate_hz);
+    Finish(s);
+    FillIntervals(s, sample);
+    GridRow row;
+    row.grid = grid;
+    const size_t column = ColumnOfK(k);
+    for (int w = 0; w < 3; ++w) {
+      row.precision[w] = s.precision_cells[w][column];
+      row.score += s.precision[w][static_cast<size_t>(k - 1)] / 3.0;
+      row.difference[w] =
+          scores.empty() ? Interval{0.0, 0.0, 0.0} : PrecisionDifference(s, scores.front(), w, column, sample);
+    }
+    double retrieval = 0.0, optimisation = 0.0;
+    size_t predicted = 0;
+    for (size_t i = 0; i < c.test.size(); ++i) {
+      if (!outputs[i].predicted) continue;
+      retrieval += retrieval_ms[i];
+      optimisation += optimisation_ms[i];
+      ++predicted;
+    }
+    row.retrieval_ms = predicted ? retrieval / static_cast<double>(predicted) : 0.0;
+    row.optimisation_ms = predicted ? optimisation / static_cast<double>(predicted) : 0.0;
+    result.grid_sweep.push_back(row);
+    scores.push_back(std::move(s));
+    LogInfo("grid sweep: {} rings x {} angles, r_max {} m: validation precision {:.3f} / {:.3f} / {:.3f}",
+            grid.radial_samples, grid.angular_samples, grid.r_max, row.precision[0].value, row.precision[1].value,
+            row.precision[2].value);
+  }
+  size_t chosen = 0;
+  for (size_t g = 1; g < result.grid_sweep.size(); ++g) {
+    const GridRow& row = result.grid_sweep[g];
+    bool better_somewhere = false, worse_somewhere = false;
+    for (const Interval& d : row.difference) {
+      better_somewhere = better_somewhere || d.low > 0.0;
+      worse_somewhere = worse_somewhere || d.high < 0.0;
+    }
+    if (better_somewhere && !worse_somewhere && row.score > result.grid_sweep[chosen].score + 1e-12) chosen = g;
+  }
+  result.grid_sweep[chosen].chosen = true;
+}
+
 }  // namespace
 
 std::string EvalContext::CategoryOf(bool indoor) const { return mixed_model ? "mixed" : (indoor ? "indoor" : "outdoor"); }
@@ -451,6 +583,7 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
   stage.Restart();
   ChooseProximityWeight(frames, views, contexts.front(), options, points, result);
   for (EvalContext& c : contexts) c.proximity_weight = result.proximity_weight;
+  SweepGrid(frames, contexts.front(), options, points, result);
   result.AddStage("validation", stage.Seconds());
 
   double training = 0.0, preparation = 0.0, prediction = 0.0;

@@ -42,6 +42,9 @@ struct EvaluationOptions {
   // Lines of {"frame": id, "trajectories": [[[x, z], ...], ...]} in each test
   // frame's true ego frame, best first (eval/methods/external.cc).
   std::vector<std::string> extra_methods;
+  // Sweep the EgoSpace grid on the validation scenes (full corpora: the maps
+  // are computed again from the stored depth).
+  bool grid_sweep = false;
   void Check() const;
 };
 
@@ -59,6 +62,18 @@ struct ValidationRow {
   double value = 0.0;                 // the candidate (the proximity weight)
   std::array<double, 3> precision{};  // pooled, per window, at k = min(100, -k)
   double Score() const { return (precision[0] + precision[1] + precision[2]) / 3.0; }
+};
+
+// One EgoSpace grid of the sweep, scored on the validation scenes with
+// EgoSpace w/ opt. (pooled, k = min(100, -k); intervals over validation walks).
+struct GridRow {
+  predictor::EgoSpaceOptions grid;
+  std::array<Interval, 3> precision;
+  std::array<Interval, 3> difference;  // against the default grid, paired
+  double score = 0.0;                  // mean of the three windows
+  double retrieval_ms = 0.0;           // mean per validation frame, one thread
+  double optimisation_ms = 0.0;
+  bool chosen = false;
 };
 
 struct EvaluationResult {
@@ -95,6 +110,7 @@ struct EvaluationResult {
   // The timing-keeping variant's weight, and how each candidate did on the validation scenes.
   double proximity_weight = 0.0;
   std::vector<ValidationRow> proximity_validation;
+  std::vector<GridRow> grid_sweep;  // empty unless asked for (and possible)
   size_t validation_frames = 0;
   // Stage timings in pipeline order, the total last.
   std::vector<std::pair<std::string, double>> seconds;

@@ -31,6 +31,9 @@ struct EvalContext {
   int threads = 2;
   bool mixed_model = false;  // every method uses the mixed model and retrieves from both environments
   double proximity_weight = 0.0;  // the timing-keeping variant's weight (chosen on the validation scenes)
+  // The EgoSpace grid the views' maps are on and the models are trained
+  // with (the default's, but for the grid sweep's candidates).
+  predictor::EgoSpaceOptions egospace_grid;
   std::vector<std::string> sources;  // depth sources, the main one first
   std::string main_source;
   std::vector<const EvalFrame*> train, test;

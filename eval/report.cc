@@ -372,6 +372,33 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
     }
   }
 
+  // The EgoSpace grid, swept on the validation scenes.
+  if (!r.grid_sweep.empty()) {
+    doc.Heading(2, "EgoSpace grid (validation scenes)");
+    doc.Paragraph(fmt::format(
+        "EgoSpace w/ opt. with maps on each grid (computed again from the stored {} depth), models trained on the "
+        "training scenes other than the validation ones, scored on the {} validation frames; pooled precision at the "
+        "largest reported k within -k, with {:.0f}% intervals over validation walks, and the paired difference against "
+        "the default grid (the first row). A grid replaces the default only when its mean over the windows is higher "
+        "and its difference excludes zero in a window without falling below zero in another. Retrieval and "
+        "optimisation: mean milliseconds per frame, one thread. The evaluation above uses the corpus's own grid.",
+        r.main_source, r.validation_frames, 100.0 * options.bootstrap.confidence));
+    std::vector<std::vector<std::string>> rows;
+    for (const GridRow& g : r.grid_sweep) {
+      std::vector<std::string> row = {fmt::format("{} x {}, r {}-{} m{}", g.grid.radial_samples, g.grid.angular_samples,
+                                                  g.grid.r_min, g.grid.r_max, g.chosen ? " (chosen)" : "")};
+      for (int w = 0; w < 3; ++w) row.push_back(FormatInterval(g.precision[w]));
+      for (int w = 0; w < 3; ++w) row.push_back(&g == &r.grid_sweep.front() ? "-" : FormatInterval(g.difference[w]));
+      row.push_back(FormatNumber(g.score));
+      row.push_back(FormatNumber(g.retrieval_ms, 2));
+      row.push_back(FormatNumber(g.optimisation_ms, 2));
+      rows.push_back(std::move(row));
+    }
+    doc.Table({"rings x angles, range", "0-5 s", "5-10 s", "10-15 s", "against default 0-5 s", "5-10 s", "10-15 s",
+               "mean", "retrieval ms", "optimisation ms"},
+              rows);
+  }
+
   // Depth source ablation.
   doc.Heading(2, "Depth source ablation (pooled, k = 100)");
   {

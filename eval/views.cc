@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "core/file_io.h"
 #include "core/image_io.h"
 #include "core/npy.h"
@@ -100,6 +101,26 @@ View ViewOf(const fs::path& corpus, const EvalFrame& f, const std::string& sourc
     v.ok = true;
     v.doubtful_plane = fit.status == predictor::GroundPlaneStatus::kDoubtful;
   }
+  return v;
+}
+
+View ViewOnGrid(const fs::path& corpus, const EvalFrame& f, const std::string& source,
+                const predictor::EgoSpaceOptions& grid) {
+  const predictor::FrameRecord& r = f.record;
+  View v;
+  if (source == "exact") {
+    if (r.depth_exact.empty()) return v;
+    v.frame = f.true_frame;
+    v.map = predictor::ComputeEgoSpace(ExactDepth(corpus, r), r.intrinsics, v.frame, grid);
+  } else if (source == "stereo") {
+    if (!r.ground_plane_stereo || r.depth.empty()) return v;
+    v.frame = predictor::EgoFrame::FromGroundPlane(*r.ground_plane_stereo);
+    v.map = predictor::ComputeEgoSpace(StoredDepth(corpus / r.depth, r.DepthScale()), r.intrinsics, v.frame, grid);
+    v.doubtful_plane = r.ground_plane_stereo_status == predictor::GroundPlaneStatus::kDoubtful;
+  } else {
+    throw UsageError("the grid sweep runs on the stereo or exact depth, not " + source);
+  }
+  v.ok = true;
   return v;
 }
 

@@ -63,4 +63,10 @@ struct PlaneCounts {
 View ViewOf(const std::filesystem::path& corpus, const EvalFrame& frame, const std::string& source,
             const corpus::CorpusConfig& config, bool keep_depth, bool compare_depth = false);
 
+// The view's map computed again on another EgoSpace grid from the stored
+// depth ("stereo": the stereo depth in its stored plane; "exact": the exact
+// depth in the true plane). Full corpora only (the grid sweep).
+View ViewOnGrid(const std::filesystem::path& corpus, const EvalFrame& frame, const std::string& source,
+                const predictor::EgoSpaceOptions& grid);
+
 }  // namespace futureloc::eval

@@ -88,13 +88,16 @@ TEST(SceneSplit, SplitFilesRoundTripAndBadOnesAreRefusedByName) {
   EXPECT_THROW(ReadSplitFile(file, scenes), InputError);  // a scene on two sides
 }
 
-// The tiny preset, shortened, in full or features-only mode (same seed).
-fs::path MakeTinyCorpus(CorpusMode mode) {
+// The tiny preset, shortened, in full or features-only mode (same seed);
+// `scenes`, when given, replaces its scenes.
+fs::path MakeTinyCorpus(CorpusMode mode, const std::map<std::string, int>& scenes = {}) {
   setenv("LP_NUM_THREADS", "1", 1);
-  fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_evaluation_test_{}_{}", ::getpid(),
-                                                         mode == CorpusMode::kFull ? "full" : "features");
+  fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_evaluation_test_{}_{}{}", ::getpid(),
+                                                         mode == CorpusMode::kFull ? "full" : "features",
+                                                         scenes.empty() ? "" : "_more_scenes");
   fs::remove_all(dir);
   CorpusConfig config = CorpusPreset("tiny");
+  if (!scenes.empty()) config.scenes = scenes;
   config.duration_s = 17.0;
   config.width = 320;
   config.height = 240;
@@ -427,6 +430,53 @@ TEST(Evaluation, AFeaturesOnlyCorpusRunsEveryMethodWithTheFullCorpusResult) {
   EXPECT_TRUE(a.contains("precision/pure_2d/all/0-5/k100"));
   EXPECT_TRUE(a.contains("precision/2d_ground_plane/all/0-5/k100"));
   EXPECT_EQ(a.dump(2), b.dump(2));
+  fs::remove_all(features);
+}
+
+// The grid sweep: every candidate scored on validation scenes only, the
+// default first and kept unless another is distinguishably better; a
+// features-only corpus (no depth images) says why it cannot sweep.
+TEST(Evaluation, TheGridSweepScoresEveryCandidateOnValidationScenes) {
+  const fs::path corpus = MakeTinyCorpus(
+      CorpusMode::kFull, {{"office", 1}, {"grocery", 1}, {"showroom", 1}, {"street", 1}, {"park", 1}, {"campus", 1}});
+  EvaluationOptions options;
+  options.panels = 0;
+  options.depth_sources = {"stereo"};
+  options.grid_sweep = true;
+  options.bootstrap.resamples = 200;
+  const EvaluationResult result = Evaluate(corpus, options);
+  ASSERT_FALSE(result.split.validation.empty());
+  ASSERT_EQ(result.grid_sweep.size(), 6u);
+  EXPECT_EQ(result.grid_sweep.front().grid, predictor::EgoSpaceOptions());
+  std::set<int> rings;
+  int chosen = 0;
+  for (const GridRow& row : result.grid_sweep) {
+    rings.insert(row.grid.radial_samples);
+    chosen += row.chosen;
+    for (int w = 0; w < 3; ++w) {
+      EXPECT_GE(row.precision[w].value, 0.0);
+      EXPECT_LE(row.precision[w].value, 1.0);
+    }
+    EXPECT_GT(row.retrieval_ms, 0.0);
+  }
+  EXPECT_EQ(rings, (std::set<int>{32, 48, 64}));
+  EXPECT_EQ(chosen, 1);
+  // The default against itself differs by nothing.
+  for (const Interval& d : result.grid_sweep.front().difference) EXPECT_EQ(d.value, 0.0);
+  // The test scenes' frames are not among the sweep's: as many validation frames as the proximity choice saw.
+  size_t validation_frames = 0;
+  const std::set<std::string> validation(result.split.validation.begin(), result.split.validation.end());
+  for (const EvalFrame& f : ReadEvalFrames(corpus))
+    validation_frames +=
+        validation.count(f.scene) && static_cast<int>(f.truth.size()) >= predictor::TrajectoryOptions().Points();
+  EXPECT_EQ(result.validation_frames, validation_frames);
+  fs::remove_all(corpus);
+
+  const fs::path features = MakeTinyCorpus(CorpusMode::kFeatures);
+  const EvaluationResult only = Evaluate(features, options);
+  EXPECT_TRUE(only.grid_sweep.empty());
+  ASSERT_TRUE(only.notes.count("grid_sweep"));
+  EXPECT_NE(only.notes.at("grid_sweep").find("full corpus"), std::string::npos);
   fs::remove_all(features);
 }
 
