@@ -58,7 +58,11 @@ struct Counted {
 };
 
 // Precision and recall walking the bins from the highest score down; one
-// point per non-empty bin (ties within a bin are detected together).
+// point per non-empty bin (ties within a bin are detected together). The
+// cells a detector scores 0 come last, as one tie: every curve reaches recall
+// 1 over the same cells, so that APs compare rankings of all hidden ground
+// (psi leaves most of it at 0; ending its curve early would count that as
+// a miss, the ranking detectors' tail as a hit). No positives: AP is NaN.
 PrecisionRecall CurveOf(const std::vector<uint64_t>& positives, const std::vector<uint64_t>& negatives) {
   PrecisionRecall pr;
   for (size_t b = 0; b < positives.size(); ++b) {
@@ -67,13 +71,18 @@ PrecisionRecall CurveOf(const std::vector<uint64_t>& positives, const std::vecto
   }
   uint64_t detections = 0, true_detections = 0;
   double previous_recall = 0.0;
-  for (size_t b = positives.size() - 1; b >= 1; --b) {
+  if (pr.positives == 0) {
+    pr.average_precision = std::nan("");
+    return pr;
+  }
+  for (size_t bin = positives.size(); bin-- > 0;) {
+    const size_t b = bin;
     if (positives[b] + negatives[b] == 0) continue;
     detections += positives[b] + negatives[b];
     true_detections += positives[b];
     const double precision = static_cast<double>(true_detections) / static_cast<double>(detections);
     const double recall = pr.positives ? static_cast<double>(true_detections) / static_cast<double>(pr.positives) : 0.0;
-    pr.thresholds.push_back(static_cast<double>(b - 1) / kScoreBins);
+    pr.thresholds.push_back(b == 0 ? 0.0 : static_cast<double>(b - 1) / kScoreBins);
     pr.precision.push_back(precision);
     pr.recall.push_back(recall);
     pr.average_precision += precision * (recall - previous_recall);
@@ -84,7 +93,7 @@ PrecisionRecall CurveOf(const std::vector<uint64_t>& positives, const std::vecto
 
 // The precision where the curve first reaches `recall` (NaN if it never does).
 double PrecisionAtRecall(const PrecisionRecall& curve, double recall) {
-  if (!std::isfinite(recall)) return std::nan("");
+  if (!std::isfinite(recall) || !(recall > 0.0)) return std::nan("");  // psi found nothing: no operating point
   for (size_t i = 0; i < curve.recall.size(); ++i)
     if (curve.recall[i] >= recall - 1e-12) return curve.precision[i];
   return std::nan("");
@@ -137,7 +146,7 @@ const char* DetectorTitle(Detector detector) {
     case Detector::kFreeContinues:
       return "Free ground continues behind occluders";
     case Detector::kTrueFuturePsi:
-      return "psi from the true future (upper reference)";
+      return "psi from the true future (one true trajectory)";
   }
   return "?";
 }
@@ -187,7 +196,7 @@ void TallyDiscovery(const fs::path& corpus, const EvalFrame& f, const View& v, c
     throw InputError(f.record.source, "labels_ground does not have the raster's size");
   ++tally.frames;
   const predictor::OccludedSpace& psi = p.occluded;
-  // The upper reference: psi's formula on the true future alone, in the
+  // The reference: psi's formula on the true future alone, in the
   // estimated frame where the map and psi are.
   predictor::DiscoveryOptions options;
   options.raster = psi.raster;

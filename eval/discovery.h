@@ -10,8 +10,8 @@
 //                    hidden cell scores by its distance to the nearest ground
 //                    the estimated EgoSpace map sees as free;
 //   true_future_psi  psi computed from the true future alone (one trajectory):
-//                    its detection rate is an upper reference for psi's (its
-//                    AP is not: one path reaches little of the hidden ground).
+//                    how often hidden ground on the real path is free, by psi's
+//                    rule; a reference, not a bound (one path reaches little).
 //
 // The cells are those of the true frame's 0.2 m ground raster (the corpus's
 // labels_ground) inside the field of view and not visible; a cell is positive
@@ -45,7 +45,8 @@ const char* DetectorTitle(Detector detector);  // for the report's tables
 // rate); the other two only rank cells.
 bool DetectorHasThreshold(Detector detector);
 
-// Bins of the mapped score: bin 0 holds score 0 (never a detection), bin
+// Bins of the mapped score: bin 0 holds score 0 (below every threshold; on
+// the precision/recall curve these cells come last, as one tie), bin
 // 1 + floor(s * kScoreBins) (clamped) the rest. psi's bins are 2 mm wide.
 inline constexpr int kScoreBins = 1000;
 
@@ -76,13 +77,14 @@ void TallyDiscovery(const std::filesystem::path& corpus, const EvalFrame& frame,
                     const predictor::Prediction& prediction, float psi_threshold, DiscoveryTally& tally);
 
 struct DetectorScores {
-  Interval average_precision;  // step-wise area under the binned precision/recall curve
+  Interval average_precision;  // step-wise area under the binned precision/recall curve (NaN: no positives)
   // At the psi threshold (NaN for the ranking detectors): true detections
   // over detections (the paper's detection rate) and the share of occluded
   // free ground detected.
   Interval detection_rate, found;
   // The precision at the first score bin whose recall reaches psi's "found"
-  // in the same resample: the detectors compared at psi's operating point.
+  // in the same resample: the detectors compared at psi's operating point
+  // (NaN when psi finds nothing).
   Interval precision_at_psi_recall;
   // AP(psi) - AP(this detector), paired over the same resampled walks.
   Interval psi_advantage;

@@ -372,6 +372,10 @@ void SweepGrid(const std::vector<EvalFrame>& frames, const EvalContext& base, co
     result.notes["grid_sweep"] = "the grid sweep needs a full corpus: a features-only corpus keeps no depth images";
     return;
   }
+  if (base.main_source != "stereo" && base.main_source != "exact") {
+    result.notes["grid_sweep"] = "the grid sweep runs on the stored stereo or exact depth, not on " + base.main_source;
+    return;
+  }
   SceneSplit validation_split;
   validation_split.train = result.split.train;
   validation_split.test = result.split.validation;
@@ -391,7 +395,8 @@ void SweepGrid(const std::vector<EvalFrame>& frames, const EvalContext& base, co
   }
   std::map<std::string, bool> unit_is_indoor;
   for (const EvalFrame* f : v.test) unit_is_indoor[UnitOf(*f)] = f->indoor;
-  const GroupSample sample(unit_is_indoor, options.bootstrap, "grid");
+  const GroupSample sample(unit_is_indoor, options.bootstrap, "all");  // every validation walk, by environment
+  result.grid_sweep_walks = sample.units().size();
   const auto method = MakeEgoSpace(true);
   // The largest k of the report's fixed columns within -k (intervals exist for those).
   int k = 1;
@@ -657,25 +662,29 @@ DiscoveryScores EvaluateDiscovery(const fs::path& corpus, const predictor::Model
   options.Check();
   const corpus::CorpusConfig config = corpus::ReadCorpusDirectoryConfig(corpus);
   const std::vector<EvalFrame> frames = ReadEvalFrames(corpus);
-  std::vector<DiscoveryTally> tallies(frames.size());
-  ParallelFor(frames.size(), options.threads, [&](size_t i) {
-    if (static_cast<int>(frames[i].truth.size()) < predictor::TrajectoryOptions().Points()) return;
-    const View v = ViewOf(corpus, frames[i], "stereo", config, false);
-    if (!v.ok) return;
-    predictor::Prediction p;
-    p.frame = v.frame;
-    p.egospace = v.map;
-    predictor::PredictOptions po;
-    po.k = options.k_max;
-    predictor::PredictFromEgoSpace(model, v.map, v.frame.pitch, po, &p);
-    TallyDiscovery(corpus, frames[i], v, p, options.psi_threshold, tallies[i]);
-  });
-  // Walks in order, each resampled within its environment.
+  // Per walk, a batch of frames at a time: a frame's tally is 64 KB.
   std::map<std::string, DiscoveryTally> tally_by_unit;
   std::map<std::string, bool> unit_is_indoor;
-  for (size_t i = 0; i < frames.size(); ++i) {
-    tally_by_unit[UnitOf(frames[i])].Add(tallies[i]);
-    unit_is_indoor[UnitOf(frames[i])] = frames[i].indoor;
+  for (size_t first = 0; first < frames.size(); first += kPredictionBatch) {
+    const size_t count = std::min(kPredictionBatch, frames.size() - first);
+    std::vector<DiscoveryTally> tallies(count);
+    ParallelFor(count, options.threads, [&](size_t j) {
+      const EvalFrame& f = frames[first + j];
+      if (static_cast<int>(f.truth.size()) < predictor::TrajectoryOptions().Points()) return;
+      const View v = ViewOf(corpus, f, "stereo", config, false);
+      if (!v.ok) return;
+      predictor::Prediction p;
+      p.frame = v.frame;
+      p.egospace = v.map;
+      predictor::PredictOptions po;
+      po.k = options.k_max;
+      predictor::PredictFromEgoSpace(model, v.map, v.frame.pitch, po, &p);
+      TallyDiscovery(corpus, f, v, p, options.psi_threshold, tallies[j]);
+    });
+    for (size_t j = 0; j < count; ++j) {
+      tally_by_unit[UnitOf(frames[first + j])].Add(tallies[j]);
+      unit_is_indoor[UnitOf(frames[first + j])] = frames[first + j].indoor;
+    }
   }
   const GroupSample sample(unit_is_indoor, options.bootstrap, "all");
   std::vector<const DiscoveryTally*> walks;

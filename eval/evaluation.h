@@ -65,7 +65,8 @@ struct ValidationRow {
 };
 
 // One EgoSpace grid of the sweep, scored on the validation scenes with
-// EgoSpace w/ opt. (pooled, k = min(100, -k); intervals over validation walks).
+// EgoSpace w/ opt. (pooled, at the largest of the report's fixed k within
+// -k; intervals over validation walks).
 struct GridRow {
   predictor::EgoSpaceOptions grid;
   std::array<Interval, 3> precision;
@@ -73,7 +74,7 @@ struct GridRow {
   double score = 0.0;                  // mean of the three windows
   double retrieval_ms = 0.0;           // mean per validation frame, one thread
   double optimisation_ms = 0.0;
-  bool chosen = false;
+  bool chosen = false;  // the grid the rule recommends (the run itself keeps the corpus's grid)
 };
 
 struct EvaluationResult {
@@ -111,10 +112,11 @@ struct EvaluationResult {
   double proximity_weight = 0.0;
   std::vector<ValidationRow> proximity_validation;
   std::vector<GridRow> grid_sweep;  // empty unless asked for (and possible)
+  size_t grid_sweep_walks = 0;      // the validation walks its intervals resample
   size_t validation_frames = 0;
   // Stage timings in pipeline order, the total last.
   std::vector<std::pair<std::string, double>> seconds;
-  // The process's peak resident set at each stage's end (bytes; the first
+  // The process's peak resident set at each stage's end (bytes; the last
   // fold's for training and preparation), in the order of `seconds`.
   std::vector<std::pair<std::string, size_t>> peak_bytes;
   // Appends a stage's time and the peak so far (or `peak`, when given).

@@ -379,14 +379,15 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
         "EgoSpace w/ opt. with maps on each grid (computed again from the stored {} depth), models trained on the "
         "training scenes other than the validation ones, scored on the {} validation frames; pooled precision at the "
         "largest reported k within -k, with {:.0f}% intervals over validation walks, and the paired difference against "
-        "the default grid (the first row). A grid replaces the default only when its mean over the windows is higher "
-        "and its difference excludes zero in a window without falling below zero in another. Retrieval and "
-        "optimisation: mean milliseconds per frame, one thread. The evaluation above uses the corpus's own grid.",
-        r.main_source, r.validation_frames, 100.0 * options.bootstrap.confidence));
+        "the default grid (the first row). A grid is recommended over the default only when its mean over the windows "
+        "is higher and its difference excludes zero in a window without falling below zero in another. "
+        "Retrieval and optimisation: mean milliseconds per frame, one thread. The evaluation above uses the "
+        "corpus's own grid: the sweep recommends, it does not change the run. {} validation walks.",
+        r.main_source, r.validation_frames, 100.0 * options.bootstrap.confidence, r.grid_sweep_walks));
     std::vector<std::vector<std::string>> rows;
     for (const GridRow& g : r.grid_sweep) {
       std::vector<std::string> row = {fmt::format("{} x {}, r {}-{} m{}", g.grid.radial_samples, g.grid.angular_samples,
-                                                  g.grid.r_min, g.grid.r_max, g.chosen ? " (chosen)" : "")};
+                                                  g.grid.r_min, g.grid.r_max, g.chosen ? " (recommended)" : "")};
       for (int w = 0; w < 3; ++w) row.push_back(FormatInterval(g.precision[w]));
       for (int w = 0; w < 3; ++w) row.push_back(&g == &r.grid_sweep.front() ? "-" : FormatInterval(g.difference[w]));
       row.push_back(FormatNumber(g.score));
@@ -495,8 +496,9 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
       "Cells of the 0.2 m ground raster inside the field of view that are not visible; a detection is psi >= {} m; "
       "it is true when the cell is occluded free ground (the rest is occupied or off the scene). The paper judged "
       "its detections by hand; here every cell has an exact label. 'Found' is the share of occluded free ground "
-      "detected. Brackets: {:.0f}% intervals over test walks (environments and the pool; a family has too few "
-      "walks). AP is the step-wise area under the precision/recall curve over {} score bins (2 mm of psi).",
+      "detected. Brackets: {:.0f}% intervals over test walks (environments and the pool; families are given "
+      "without). AP is the step-wise area under the precision/recall curve over {} score bins (2 mm of psi), "
+      "every hidden cell ranked: cells with psi = 0 come last, as one tie.",
       options.psi_threshold, 100.0 * options.bootstrap.confidence, kScoreBins));
   {
     std::vector<std::vector<std::string>> rows;
@@ -518,8 +520,10 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
         "psi against reference detectors on the same cells. *Nearest hidden cell first* ranks every hidden cell "
         "by its distance from the wearer; *free ground continues* ranks it by its distance to the nearest ground "
         "the estimated EgoSpace map sees as free (free space assumed to go on behind the occluder); neither knows "
-        "where people walk. *psi from the true future* is psi's formula on the one true trajectory: the precision psi "
-        "could reach with a perfect prediction. 'Precision at psi's recall' compares them where psi operates. 'psi's "
+        "where people walk. *psi from the true future* is psi's formula on the one true trajectory: what psi's "
+        "detections "
+        "are where the wearer really goes (a reference, not a bound). 'Precision at psi's recall' compares them where "
+        "psi operates. 'psi's "
         "AP advantage' is AP(psi) minus the row's AP, paired over the same resampled walks.");
     std::vector<std::vector<std::string>> rows;
     for (const std::string key : {"indoor", "outdoor", "all"}) {
@@ -568,8 +572,8 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
     if (std::isfinite(truth.detection_rate.value))
       verdicts += fmt::format(
           " From the true future alone, psi's detection rate is {} (psi from the predictions: {}), finding {} of the "
-          "occluded free ground (psi: {}): one trajectory sees only the ground along its path, so its AP over all "
-          "occluded free ground is no bound on psi's; the detection rate is what a perfect prediction would give.",
+          "occluded free ground (psi: {}): one trajectory reaches only the ground along its path, so its AP says "
+          "little; its detection rate says how often hidden ground on a real path is free.",
           FormatInterval(truth.detection_rate), FormatInterval(all.detectors[0].detection_rate),
           FormatInterval(truth.found), FormatInterval(all.detectors[0].found));
     doc.Paragraph(verdicts);

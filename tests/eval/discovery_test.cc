@@ -60,8 +60,23 @@ TEST(Discovery, BinnedAveragePrecisionIsTheExactOneAtTheBinsResolution) {
   EXPECT_GT(s.curve.average_precision, 0.5);  // the scores do carry the label
   EXPECT_FALSE(s.has_intervals);
   EXPECT_TRUE(std::isnan(s.detectors[0].average_precision.low));
-  // A detector that scores nothing detects nothing.
-  EXPECT_EQ(s.detectors[1].average_precision.value, 0.0);
+  // A detector that scores nothing ranks every cell in one tie: its AP is the share of positives.
+  EXPECT_NEAR(s.detectors[1].average_precision.value,
+              static_cast<double>(reference.positives) / static_cast<double>(reference.cells), 1e-12);
+  // When psi finds nothing at its threshold there is no operating point to compare at; with no
+  // positive cell at all there is no AP.
+  DiscoveryTally none;
+  none.frames = 1;
+  for (int d = 0; d < kNumDetectors; ++d) {
+    none.positives[d][7] = 3;
+    none.negatives[d][9] = 2;
+  }
+  const DiscoveryScores found_nothing = ScoreDiscovery({&none}, nullptr);
+  EXPECT_EQ(found_nothing.found, 0.0);
+  EXPECT_TRUE(std::isnan(found_nothing.detectors[1].precision_at_psi_recall.value));
+  DiscoveryTally negatives_only;
+  negatives_only.negatives[0][9] = 4;
+  EXPECT_TRUE(std::isnan(ScoreDiscovery({&negatives_only}, nullptr).curve.average_precision));
 }
 
 TEST(Discovery, PairedIntervalsTellABetterDetectorFromAnEqualOne) {
@@ -74,10 +89,18 @@ TEST(Discovery, PairedIntervalsTellABetterDetectorFromAnEqualOne) {
   std::vector<DiscoveryTally> walks;
   std::vector<int> strata;
   for (uint32_t w = 0; w < 12; ++w) {
-    // The twin must score each cell as psi does: give it psi's stream.
+    // The twin scores each cell as psi does, except that a few positives drop
+    // to the lowest bin: a real but tiny difference, which the pairing must
+    // still see (every resample holds the same cells for both).
     DiscoveryTally t = Walk(400, 0.2 + 0.03 * w, 100 + w, {good, noise, zero, zero});
     t.positives[2] = t.positives[0];
     t.negatives[2] = t.negatives[0];
+    for (size_t b = t.positives[2].size() - 1, moved = 0; b > 1 && moved < 3; --b)
+      while (t.positives[2][b] > 0 && moved < 3) {
+        --t.positives[2][b];
+        ++t.positives[2][1];
+        ++moved;
+      }
     walks.push_back(std::move(t));
     strata.push_back(static_cast<int>(w % 2));
   }
@@ -90,9 +113,14 @@ TEST(Discovery, PairedIntervalsTellABetterDetectorFromAnEqualOne) {
   ASSERT_TRUE(s.has_intervals);
   const Interval& over_noise = s.detectors[static_cast<int>(Detector::kNearestHidden)].psi_advantage;
   EXPECT_GT(over_noise.low, 0.0) << over_noise.value;
+  // Unpaired, the twin's AP interval overlaps psi's almost wholly; paired, the small loss is certain.
   const Interval& over_twin = s.detectors[static_cast<int>(Detector::kFreeContinues)].psi_advantage;
-  EXPECT_LE(over_twin.low, 0.0);
-  EXPECT_GE(over_twin.high, 0.0);
+  EXPECT_GT(over_twin.value, 0.0);
+  EXPECT_LT(over_twin.value, 0.05);
+  EXPECT_GT(over_twin.low, 0.0);
+  const Interval& twin_ap = s.detectors[static_cast<int>(Detector::kFreeContinues)].average_precision;
+  EXPECT_LT(twin_ap.high - twin_ap.low, 10.0 * (over_twin.high - over_twin.low) + 1.0);  // sanity: both finite
+  EXPECT_GT(twin_ap.high, s.detectors[0].average_precision.low);  // the unpaired intervals overlap
   // Every interval holds its figure.
   for (const DetectorScores& d : {s.detectors[0], s.detectors[1]}) {
     EXPECT_LE(d.average_precision.low, d.average_precision.value);

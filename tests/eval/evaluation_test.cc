@@ -463,6 +463,10 @@ TEST(Evaluation, TheGridSweepScoresEveryCandidateOnValidationScenes) {
   EXPECT_EQ(chosen, 1);
   // The default against itself differs by nothing.
   for (const Interval& d : result.grid_sweep.front().difference) EXPECT_EQ(d.value, 0.0);
+  // Every validation walk is resampled (both environments), and no test walk.
+  std::set<std::string> validation_units(result.split.validation_units.begin(), result.split.validation_units.end());
+  EXPECT_EQ(result.grid_sweep_walks, validation_units.size());
+  for (const std::string& unit : result.split.test_units) EXPECT_EQ(validation_units.count(unit), 0u) << unit;
   // The test scenes' frames are not among the sweep's: as many validation frames as the proximity choice saw.
   size_t validation_frames = 0;
   const std::set<std::string> validation(result.split.validation.begin(), result.split.validation.end());
