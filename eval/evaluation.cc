@@ -284,15 +284,15 @@ void PredictAndScore(const EvalContext& c, const std::vector<const Method*>& met
   }
 }
 
-// The timing-keeping variant's weight, chosen on the first fold's validation
-// scenes: models trained on its other training scenes, each candidate scored
-// on the validation frames (pooled precision at k = min(100, -k), the mean of
-// the three windows; ties go to the smaller weight). No test frame is used.
-void ChooseProximityWeight(const std::vector<EvalFrame>& frames, const std::map<std::string, std::vector<View>>& views,
-                           const EvalContext& base, const EvaluationOptions& options, int points, EvaluationResult& result) {
+// The first fold's validation side as a context of its own: its training
+// scenes other than the validation ones train, the validation scenes are
+// "tested", on the main depth source only. The choices made on it (the
+// proximity weight, the grid sweep) never see a test scene.
+EvalContext ValidationContext(const std::vector<EvalFrame>& frames, const EvalContext& base, const SceneSplit& split,
+                              int points) {
   SceneSplit validation_split;
-  validation_split.train = result.split.train;
-  validation_split.test = result.split.validation;
+  validation_split.train = split.train;
+  validation_split.test = split.validation;
   EvalContext v;
   v.corpus = base.corpus;
   v.config = base.config;
@@ -303,6 +303,17 @@ void ChooseProximityWeight(const std::vector<EvalFrame>& frames, const std::map<
   v.sources = {base.main_source};
   v.main_source = base.main_source;
   if (!validation_split.test.empty()) FramesOfSplit(frames, validation_split, points, v, nullptr);
+  return v;
+}
+
+// The timing-keeping variant's weight, chosen on the first fold's validation
+// scenes: models trained on its other training scenes, each candidate scored
+// on the validation frames (pooled precision at k = min(100, -k), the mean of
+// the three windows; ties go to the smaller weight). No test frame is used.
+void ChooseProximityWeight(const std::vector<EvalFrame>& frames, const std::map<std::string, std::vector<View>>& views,
+                           const EvalContext& base, const EvaluationOptions& options, int points,
+                           EvaluationResult& result) {
+  EvalContext v = ValidationContext(frames, base, result.split, points);
   result.validation_frames = v.test.size();
   if (v.test.empty() || v.train.empty()) {
     result.proximity_weight = kDefaultProximityWeight;
@@ -376,19 +387,7 @@ void SweepGrid(const std::vector<EvalFrame>& frames, const EvalContext& base, co
     result.notes["grid_sweep"] = "the grid sweep runs on the stored stereo or exact depth, not on " + base.main_source;
     return;
   }
-  SceneSplit validation_split;
-  validation_split.train = result.split.train;
-  validation_split.test = result.split.validation;
-  EvalContext v;
-  v.corpus = base.corpus;
-  v.config = base.config;
-  v.images = base.images;
-  v.k_max = base.k_max;
-  v.threads = base.threads;
-  v.mixed_model = base.mixed_model;
-  v.sources = {base.main_source};
-  v.main_source = base.main_source;
-  if (!validation_split.test.empty()) FramesOfSplit(frames, validation_split, points, v, nullptr);
+  EvalContext v = ValidationContext(frames, base, result.split, points);
   if (v.test.empty() || v.train.empty()) {
     result.notes["grid_sweep"] = "the split has no validation scenes: no grid sweep";
     return;
@@ -414,11 +413,8 @@ void SweepGrid(const std::vector<EvalFrame>& frames, const EvalContext& base, co
     for (const EvalFrame* f : v.test) needed.push_back(static_cast<size_t>(f - frames.data()));
     ParallelFor(needed.size(), v.threads,
                 [&](size_t j) { views[needed[j]] = ViewOnGrid(v.corpus, frames[needed[j]], v.main_source, grid); });
-    EvalContext c = v;
+    EvalContext c = v;  // v holds no views or models: each grid gets its own
     c.egospace_grid = grid;
-    c.train_views.clear();
-    c.test_views.clear();
-    c.models.clear();
     PointViews(c, frames, views_of);
     TrainModels(c, points, false);
     std::vector<MethodOutput> outputs(c.test.size());
