@@ -1,24 +1,72 @@
 // futureloc generate, futureloc corpus verify|index|merge|export|schema|preset,
 // and futureloc import futloc:
 // flags in, corpus/ does the work, a summary out.
+#include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "app/cli.h"
 #include "core/error.h"
+#include "core/file_io.h"
+#include "core/log.h"
 #include "corpus/config.h"
 #include "corpus/futloc_dataset.h"
 #include "corpus/generation.h"
 #include "corpus/maintenance.h"
+#include "corpus/track_export.h"
 #include "corpus/webdataset.h"
+#include "eval/evaluation.h"
+#include "eval/frames.h"
 
 namespace futureloc::app {
 namespace {
 namespace fs = std::filesystem;
+
+// split.json beside an imported manifest: the layout's own train/ and test/
+// sequences (the paper's protocol) as eval's split, with validation
+// sequences carved from train/ as eval carves them from training scenes, so
+// that `futureloc eval --split` makes its choices on them. None when the
+// dataset has no test/ or no train/ sequence.
+std::optional<fs::path> WriteImportedSplit(const corpus::FutlocImportReport& report, const fs::path& manifest) {
+  std::map<std::string, bool> scene_is_indoor;
+  std::set<std::string> test;
+  bool trains = false;
+  for (const corpus::FutlocImportedSequence& sequence : report.imported) {
+    if (sequence.records == 0) continue;  // no record names it: eval would refuse it
+    scene_is_indoor[sequence.scene] = sequence.indoor;
+    if (sequence.split == "test") test.insert(sequence.scene);
+    trains = trains || sequence.split == "train";
+  }
+  if (test.empty() || !trains) return std::nullopt;
+  for (const bool indoor : {true, false}) {
+    const auto of_environment = [&](const std::string& side) {
+      return std::any_of(report.imported.begin(), report.imported.end(), [&](const corpus::FutlocImportedSequence& s) {
+        return s.records > 0 && s.split == side && s.indoor == indoor;
+      });
+    };
+    if (of_environment("test") && !of_environment("train"))
+      LogWarning(
+          "test/ holds {} sequences and train/ none: eval --split refuses such a split (check --environment "
+          "and --outdoor)",
+          indoor ? "indoor" : "outdoor");
+  }
+  const eval::EvaluationOptions defaults;
+  eval::SceneSplit split =
+      eval::SplitWithTestScenes(scene_is_indoor, test, defaults.split_seed, defaults.validation_fraction);
+  // Each sequence is one walk.
+  split.train_units = split.train;
+  split.validation_units = split.validation;
+  split.test_units = split.test;
+  const fs::path path = (manifest.has_parent_path() ? manifest.parent_path() : fs::path(".")) / "split.json";
+  AtomicWriteFile(path, eval::SplitsToJson({split}).dump(2) + "\n");
+  return path;
+}
 
 struct GenerateFlags {
   std::string preset;
@@ -56,10 +104,13 @@ void PrintSummary(const corpus::ShardSummary& summary, const fs::path& output) {
               totals.units, totals.frames, totals.made(), totals.reused, totals.skipped,
               static_cast<double>(totals.bytes) / 1e6,
               totals.frames ? static_cast<double>(totals.bytes) / 1e3 / static_cast<double>(totals.frames) : 0.0);
-  std::printf("%.1f s wall, %.2f frames/s; stages (summed over workers): scene %.1f s, simulate %.1f s, render %.1f s "
-              "(%.0f%%), stereo %.1f s (%.0f%%), labels %.1f s (%.0f%%), egospace %.1f s, write %.1f s (%.0f%%)\n",
-              wall, wall > 0 ? made / wall : 0.0, t.scene, t.simulate, t.render, 100 * t.render / busy, t.stereo,
-              100 * t.stereo / busy, t.labels, 100 * t.labels / busy, t.egospace, t.write, 100 * t.write / busy);
+  std::printf(
+      "%.1f s wall, %.2f frames/s; stages (summed over workers): scene %.1f s, simulate %.1f s, render %.1f s "
+      "(%.0f%%), stereo %.1f s (%.0f%%), labels %.1f s (%.0f%%), egospace %.1f s, futures %.1f s (%.0f%%), "
+      "write %.1f s (%.0f%%)\n",
+      wall, wall > 0 ? made / wall : 0.0, t.scene, t.simulate, t.render, 100 * t.render / busy, t.stereo,
+      100 * t.stereo / busy, t.labels, 100 * t.labels / busy, t.egospace, t.futures, 100 * t.futures / busy, t.write,
+      100 * t.write / busy);
   if (totals.frames > 0) {
     const auto percent = [&](size_t count) { return 100.0 * static_cast<double>(count) / static_cast<double>(totals.frames); };
     std::printf("stereo ground plane: %zu frames doubtful (%.1f%%), %zu without a plane (%.1f%%); evaluation scores "
@@ -150,9 +201,14 @@ void RegisterCorpusCommands(CLI::App& app, Action& action) {
   };
   auto exported = std::make_shared<ExportFlags>();
   CLI::App* export_command = corpus->add_subcommand(
-      "export", "write an indexed corpus as WebDataset tar shards, or in the paper's dataset layout (futloc)");
+      "export",
+      "write an indexed corpus as WebDataset tar shards, in the paper's dataset layout (futloc), or its pedestrian "
+      "tracks in the ETH/UCY text format (ethucy)");
   export_command->add_option("directory", exported->directory, "corpus directory")->required();
-  export_command->add_option("--format", exported->format, "webdataset or futloc (docs/futloc_layout.md)")->required();
+  export_command
+      ->add_option("--format", exported->format,
+                   "webdataset, futloc (docs/futloc_layout.md) or ethucy (docs/dataset.md, \"Pedestrian tracks\")")
+      ->required();
   export_command->add_option("-o,--output", exported->output, "output directory")->required();
   export_command->add_option("--frames-per-shard", exported->options.frames_per_shard, "webdataset: frames in each tar")
       ->capture_default_str();
@@ -164,9 +220,20 @@ void RegisterCorpusCommands(CLI::App& app, Action& action) {
       "--rectified-trajectories", exported->unrectified,
       "futloc: write trajectories in the rectified camera (default: unrectified, as the readers expect)");
   export_command->callback([exported, &action] {
-    if (exported->format != "webdataset" && exported->format != "futloc")
-      throw UsageError(fmt::format("--format must be webdataset or futloc, not '{}'", exported->format));
+    if (exported->format != "webdataset" && exported->format != "futloc" && exported->format != "ethucy")
+      throw UsageError(fmt::format("--format must be webdataset, futloc or ethucy, not '{}'", exported->format));
     action = [exported] {
+      if (exported->format == "ethucy") {
+        const corpus::TrackExportReport r = corpus::ExportPedestrianTracks(exported->directory, exported->output);
+        std::printf("%s\n", nlohmann::json({{"output", exported->output},
+                                            {"units", r.units},
+                                            {"people", r.people},
+                                            {"rows", r.rows},
+                                            {"bytes", r.bytes}})
+                                .dump()
+                                .c_str());
+        return;
+      }
       if (exported->format == "futloc") {
         exported->futloc.rig_rectification = !exported->unrectified;
         const corpus::FutlocExportReport r =
@@ -217,12 +284,25 @@ void RegisterCorpusCommands(CLI::App& app, Action& action) {
                    "the trajectories are in the rectified camera already (no rig rotation)");
   futloc->add_flag("--undistort-fov", imported->options.undistort_fov,
                    "the disparities are FOV-distorted: resample them into the pinhole camera of the same K");
+  futloc
+      ->add_option("--environment", imported->options.environment,
+                   "every sequence's environment, indoor or outdoor (eval trains and scores them apart)")
+      ->capture_default_str();
+  futloc->add_option("--outdoor", imported->options.outdoor_sequences,
+                     "a sequence that is outdoor whatever --environment says: its folder name, or <split>/<name> "
+                     "(repeatable)");
   futloc->callback([imported, &action] {
     action = [imported] {
       imported->options.rig_rectification = !imported->rectified;
       const corpus::FutlocImportReport r =
           corpus::ImportFutloc(imported->dataset, imported->manifest, imported->options);
+      const std::optional<fs::path> split = WriteImportedSplit(r, imported->manifest);
+      size_t outdoor = 0;
+      for (const corpus::FutlocImportedSequence& sequence : r.imported) outdoor += !sequence.indoor;
       std::printf("%s\n", nlohmann::json({{"manifest", imported->manifest},
+                                          {"split", split ? split->string() : ""},
+                                          {"indoor_sequences", r.imported.size() - outdoor},
+                                          {"outdoor_sequences", outdoor},
                                           {"sequences", r.sequences},
                                           {"frames", r.frames},
                                           {"records", r.records},

@@ -51,7 +51,14 @@ void RunEval(EvalFlags f) {
   f.options.depth_sources = SplitList(f.sources);
   f.options.split_file = f.split;
   f.options.Check();
-  corpus::ReadCorpusDirectoryConfig(f.corpus);  // a bad corpus fails here, before any progress line
+  // A bad corpus fails here, before any progress line; a training set (no corpus.json) has no config.
+  const bool training_set = eval::IsTrainingSet(f.corpus);
+  if (!training_set) corpus::ReadCorpusDirectoryConfig(f.corpus);
+  if (training_set && f.split.empty() && fs::is_regular_file(fs::path(f.corpus) / "split.json"))
+    LogWarning(
+        "{} is the dataset's own train/test division (futureloc import futloc wrote it); without --split {} the "
+        "sequences are split at random",
+        (fs::path(f.corpus) / "split.json").string(), (fs::path(f.corpus) / "split.json").string());
   LogInfo("evaluating {} (depth sources {})", f.corpus, f.sources);
   const eval::EvaluationResult result = eval::Evaluate(f.corpus, f.options);
   eval::WriteReport(result, f.options, f.corpus, f.output);
@@ -135,7 +142,9 @@ void RunStressCommand(const eval::StressOptions& options) {
 void RegisterEvalCommands(CLI::App& app, Action& action) {
   auto f = std::make_shared<EvalFlags>();
   CLI::App* cmd = app.add_subcommand("eval", "the paper's experiments on a corpus: split by scene, train, test, report");
-  cmd->add_option("--corpus", f->corpus, "corpus directory (indexed: manifest.jsonl)")->required();
+  cmd->add_option("--corpus", f->corpus,
+                  "corpus directory (indexed: manifest.jsonl), or a training set's (futureloc import futloc)")
+      ->required();
   cmd->add_option("-o,--output", f->output, "report directory (index.html, report.md, metrics.json, figures/)")->required();
   cmd->add_option("--test-fraction", f->options.test_fraction, "share of each environment's scenes held out for testing")
       ->capture_default_str();
@@ -149,8 +158,9 @@ void RegisterEvalCommands(CLI::App& app, Action& action) {
   cmd->add_flag("--mixed-model", f->options.mixed_model,
                 "one model for indoor and outdoor walks together (default: one per environment, as the paper)");
   cmd->add_flag("!--no-mixed-ablation", f->options.mixed_ablation, "skip the ablation row with the mixed model");
-  cmd->add_flag("--grid-sweep", f->options.grid_sweep,
-                "sweep the EgoSpace grid (rings, r_max, angles) on the validation scenes (full corpora)");
+  cmd->add_flag(
+      "--grid-sweep", f->options.grid_sweep,
+      "sweep the EgoSpace grid (rings, r_max, angles) on the validation scenes (full corpora, training sets)");
   cmd->add_option("--resamples", f->options.bootstrap.resamples, "bootstrap resamples over test walks")->capture_default_str();
   cmd->add_option("--bootstrap-seed", f->options.bootstrap.seed, "seed of the bootstrap")->check(kSeed)->capture_default_str();
   cmd->add_option("--depth-sources", f->sources, "depth sources, the first for the main tables: stereo, exact, dp")

@@ -1,13 +1,17 @@
 // Planning time per query (median and 90th percentile) per scene family and
 // planner, in scenes of about 50 m x 50 m (target: median under 50 ms), and
-// the cost of simulating an episode per simulated minute.
+// the cost of simulating an episode per simulated minute, and the cost of a
+// corpus frame's plausible futures against planning one OMPL query per
+// destination instead (issue 19).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 
 #include "scenes/families.h"
+#include "sim/destination_choice.h"
 #include "sim/episode.h"
+#include "sim/plausible_futures.h"
 
 namespace {
 
@@ -92,6 +96,72 @@ void BM_WalkableMap(benchmark::State& state) {
   state.SetLabel(scenes::Families()[static_cast<size_t>(state.range(0))].name);
 }
 
+// A corpus frame's plausible futures (the defaults: 8 kept, 1 m apart, 4
+// random points per side) at every corpus frame (2 Hz) of a 120 s episode,
+// and, on its first 10 frames, the alternative: one RRTConnect query from
+// the wearer to every destination it may choose.
+void BM_PlausibleFutures(benchmark::State& state) {
+  Fixture& f = Get(state.range(0));
+  sim::EpisodeOptions behaviour;
+  behaviour.seed = 11;
+  behaviour.duration_s = 120.0;
+  behaviour.crowd = 8;
+  const sim::Episode episode = sim::SimulateEpisode(f.scene, *f.world, *f.map, behaviour);
+  const std::vector<sim::Destination> destinations = sim::SceneDestinations(f.scene, *f.map);
+  const auto build_start = std::chrono::steady_clock::now();
+  const sim::PlausibleFuturePlanner planner(*f.world, *f.map, destinations, behaviour);
+  const double build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - build_start).count();
+  const sim::PlausibleFutureOptions options;
+  std::vector<double> ms;
+  double futures = 0, classes = 0;
+  size_t frames = 0;
+  for (auto _ : state) {
+    for (size_t step = 0; step + 451 < episode.frame_count(); step += 15) {
+      const sim::WearerState wearer = sim::WearerStateAt(episode, step);
+      std::vector<Eigen::Vector2d> truth;
+      for (size_t j = 1; j <= 30; ++j)
+        truth.emplace_back(episode.feet[step + 15 * j].x(), episode.feet[step + 15 * j].z());
+      const auto start = std::chrono::steady_clock::now();
+      const std::vector<sim::PlannedFuture> set = planner.Futures(wearer, truth, 2.0, step, options);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      futures += static_cast<double>(set.size());
+      int most = 0;
+      for (const sim::PlannedFuture& future : set) most = std::max(most, future.route_class + 1);
+      classes += most;
+      ++frames;
+    }
+  }
+  // The alternative, on the first 10 frames.
+  const sim::Planner ompl(*f.map, *f.world);
+  double ompl_ms = 0.0;
+  size_t ompl_frames = 0, queries = 0;
+  for (size_t step = 0; step + 451 < episode.frame_count() && ompl_frames < 10; step += 15, ++ompl_frames) {
+    const Eigen::Vector2d at(episode.feet[step].x(), episode.feet[step].z());
+    const auto start = std::chrono::steady_clock::now();
+    for (const sim::Destination& d : destinations) {
+      if (f.map->Component(d.point) != f.map->Component(at) || (d.point - at).norm() < behaviour.min_leg_m) continue;
+      sim::PlanOptions plan;
+      plan.seed = queries++;
+      benchmark::DoNotOptimize(ompl.Plan(at, d.point, plan));
+    }
+    ompl_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  double total = 0.0;
+  for (const double m : ms) total += m;
+  state.counters["mean_ms_per_frame"] = total / static_cast<double>(ms.size());
+  state.counters["median_ms_per_frame"] = sorted[sorted.size() / 2];
+  state.counters["p90_ms_per_frame"] = sorted[sorted.size() * 9 / 10];
+  state.counters["futures_per_frame"] = futures / static_cast<double>(frames);
+  state.counters["classes_per_frame"] = classes / static_cast<double>(frames);
+  state.counters["graph_build_ms"] = build_ms;
+  state.counters["destinations"] = static_cast<double>(destinations.size());
+  state.counters["ompl_ms_per_frame"] = ompl_frames ? ompl_ms / static_cast<double>(ompl_frames) : 0.0;
+  state.SetLabel(scenes::Families()[static_cast<size_t>(state.range(0))].name);
+}
+
 void PlannerArgs(benchmark::internal::Benchmark* b) {
   for (int64_t family = 0; family < static_cast<int64_t>(scenes::Families().size()); ++family)
     for (int64_t planner : {0, 1, 2, 3}) b->Args({family, planner});
@@ -105,6 +175,7 @@ void FamilyArgs(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_PlanQuery)->Apply(PlannerArgs);
 BENCHMARK(BM_EpisodeMinute)->Apply(FamilyArgs)->Iterations(2);
 BENCHMARK(BM_WalkableMap)->Apply(FamilyArgs)->Iterations(2);
+BENCHMARK(BM_PlausibleFutures)->Apply(FamilyArgs)->Iterations(1);
 
 }  // namespace
 

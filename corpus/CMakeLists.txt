@@ -15,6 +15,7 @@ futureloc_add_library(corpus
     labels.cc
     layout.cc
     maintenance.cc
+    track_export.cc
     webdataset.cc
   PUBLIC_DEPS futureloc::core futureloc::predictor futureloc::scenes futureloc::render futureloc::sim
   PRIVATE_DEPS futureloc::yaml)

@@ -56,6 +56,24 @@ const std::vector<Field>& Fields() {
        "corpus frames per second of walking; 30 / rate must be an integer"},
       {"crowd_density", &CorpusConfig::crowd_density, 0, 100, {}, "other pedestrians per 1000 m^2 of walkable ground"},
       {"crowd_max", &CorpusConfig::crowd_max, 0, 200, {}, "largest crowd in one scene"},
+      {"futures_count",
+       &CorpusConfig::futures_count,
+       0,
+       64,
+       {},
+       "plausible futures kept per frame, the true one included (0: none)"},
+      {"futures_min_separation_m",
+       &CorpusConfig::futures_min_separation_m,
+       0.1,
+       20,
+       {},
+       "two kept futures are at least this far apart somewhere on the horizon, metres"},
+      {"futures_random_destinations",
+       &CorpusConfig::futures_random_destinations,
+       0,
+       32,
+       {},
+       "random walkable points standing in for the walker's random destinations, per side (in view, out of view)"},
       {"occluder_density",
        &CorpusConfig::occluder_density,
        0,
@@ -260,6 +278,14 @@ nlohmann::json ExternalSceneToJson(const ExternalScene& scene) {
     out["destinations_xxh3"] = scene.destinations_xxh3;
   }
   return out;
+}
+
+sim::PlausibleFutureOptions CorpusConfig::Futures() const {
+  sim::PlausibleFutureOptions options;
+  options.count = futures_count;
+  options.min_separation_m = futures_min_separation_m;
+  options.random_destinations = futures_random_destinations;
+  return options;
 }
 
 nlohmann::json CorpusConfig::ToJson() const {

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/episode.h"
+#include "sim/plausible_futures.h"
 
 namespace futureloc::corpus {
 
@@ -62,6 +63,13 @@ struct CorpusConfig {
   // The walkers' behaviour (sim/behaviour.h: intent, speed, gaze, head); the
   // seed, duration, rate and crowd come from the fields above.
   sim::EpisodeOptions behaviour;
+  // Plausible futures per frame (sim/plausible_futures.h): how many to keep
+  // (0: none), how far apart, and how many random walkable points stand in
+  // for the walker's random destinations on each side.
+  int futures_count = 8;
+  double futures_min_separation_m = 1.0;
+  int futures_random_destinations = 4;
+  sim::PlausibleFutureOptions Futures() const;
   // Meshes from outside, after the families in the unit order.
   std::vector<ExternalScene> external_scenes;
 

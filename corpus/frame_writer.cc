@@ -8,6 +8,7 @@
 #include "core/file_io.h"
 #include "core/image_io.h"
 #include "core/npy.h"
+#include "corpus/labels.h"
 #include "corpus/layout.h"
 #include "predictor/depth_feature.h"
 
@@ -57,6 +58,11 @@ std::string WriteFrame(const fs::path& root, const fs::path& unit_dir, const std
     record.depth = write("depth_stereo", "depth_stereo_mm.png",
                          EncodePng(DepthToMillimetres(products.stereo_depth), config.png_compression));
     record.depth_scale = 0.001;
+    // The renderer's labels of the left image: part and instance per pixel.
+    record.labels_semantic = write("labels_semantic", "semantic.png",
+                                   EncodePng(SemanticLabelImage(rendered.left_labels), config.png_compression));
+    record.labels_instance = write("labels_instance", "instance.png",
+                                   EncodePng(InstanceLabelImage(rendered.left_labels), config.png_compression));
   }
   // The 2D baselines' feature, in both modes: from the same millimetre image a
   // full corpus stores, so that both retrieve the same neighbours.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include <fmt/format.h>
 #include <Eigen/SVD>
@@ -46,6 +47,8 @@ fs::path Inside(const fs::path& folder, const fs::path& relative) {
 struct Sequence {
   std::string split, name;  // split: "train", "test" or "" (DIR is one sequence)
   fs::path folder;
+  // "<split>/<sequence>": the records' unit and scene.
+  std::string Unit() const { return split.empty() ? name : split + "/" + name; }
 };
 
 std::vector<Sequence> SequencesOf(const fs::path& dataset) {
@@ -136,6 +139,31 @@ std::vector<Eigen::Vector3d> Resample(const std::vector<double>& times, const st
   return out;
 }
 
+// The units ("<split>/<sequence>") that are outdoor: all under
+// --environment outdoor, else those --outdoor names (by "<sequence>", which
+// may match in both splits, or "<split>/<sequence>").
+std::set<std::string> OutdoorSequences(const std::vector<Sequence>& sequences, const FutlocImportOptions& options,
+                                       const fs::path& dataset) {
+  std::set<std::string> outdoor;
+  std::string known;
+  for (const Sequence& sequence : sequences) {
+    known += (known.empty() ? "" : ", ") + sequence.Unit();
+    if (options.environment == "outdoor") outdoor.insert(sequence.Unit());
+  }
+  for (const std::string& name : options.outdoor_sequences) {
+    bool found = false;
+    for (const Sequence& sequence : sequences) {
+      if (name != sequence.name && name != sequence.Unit()) continue;
+      outdoor.insert(sequence.Unit());
+      found = true;
+    }
+    if (!found)
+      throw InputError("--outdoor",
+                       fmt::format("'{}' is not a sequence of {} (it has {})", name, dataset.string(), known));
+  }
+  return outdoor;
+}
+
 }  // namespace
 
 Eigen::Matrix3d FutlocRigRectification() {
@@ -153,6 +181,8 @@ void FutlocImportOptions::Check() const {
     throw InputError("--baseline-m", fmt::format("{} must lie in (0, 10) metres", baseline_m));
   if (!(frame_rate_hz > 0.0 && frame_rate_hz <= 1000.0))
     throw InputError("--frame-rate-hz", fmt::format("{} must lie in (0, 1000]", frame_rate_hz));
+  if (environment != "indoor" && environment != "outdoor")
+    throw InputError("--environment", fmt::format("'{}' is neither indoor nor outdoor", environment));
 }
 
 FutlocImportReport ImportFutloc(const fs::path& dataset, const fs::path& manifest, const FutlocImportOptions& options) {
@@ -164,6 +194,7 @@ FutlocImportReport ImportFutloc(const fs::path& dataset, const fs::path& manifes
   FutlocImportReport report;
   std::string lines;
   const std::vector<Sequence> sequences = SequencesOf(dataset);
+  const std::set<std::string> outdoor = OutdoorSequences(sequences, options, dataset);
   for (size_t s = 0; s < sequences.size(); ++s) {
     const Sequence& sequence = sequences[s];
     const fs::path& folder = sequence.folder;
@@ -177,7 +208,11 @@ FutlocImportReport ImportFutloc(const fs::path& dataset, const fs::path& manifes
     const std::vector<FutlocTrajectoryFrame> frames =
         ParseFutlocTrajectories(ReadFileBytes(trajectory_path, kMaxTrajectoryBytes), trajectory_path.string());
     const double baseline = calibration.baseline_m > 0.0 ? calibration.baseline_m : options.baseline_m;
-    const std::string unit = sequence.split.empty() ? sequence.name : sequence.split + "/" + sequence.name;
+    const std::string unit = sequence.Unit();
+    // The scene is the sequence: eval splits by it, and the layout's train/
+    // and test/ put whole sequences on one side.
+    const predictor::RecordScene scene{"futloc", outdoor.count(unit) ? "outdoor" : "indoor", unit};
+    report.imported.push_back({sequence.split, unit, scene.environment == "indoor", 0});
     ++report.sequences;
     for (const FutlocTrajectoryFrame& frame : frames) {
       ++report.frames;
@@ -212,6 +247,7 @@ FutlocImportReport ImportFutloc(const fs::path& dataset, const fs::path& manifes
       predictor::FrameRecord record;
       record.frame = s * kSequenceIdStride + static_cast<uint64_t>(frame.frame);
       record.unit = unit;
+      record.scene = scene;
       record.number = static_cast<uint64_t>(frame.frame);
       record.time_s = static_cast<double>(frame.frame) / options.frame_rate_hz;
       record.intrinsics = camera;
@@ -265,6 +301,7 @@ FutlocImportReport ImportFutloc(const fs::path& dataset, const fs::path& manifes
       record.depth_scale = 0.001;
       lines += record.ToJson().dump() + "\n";
       ++report.records;
+      ++report.imported.back().records;
     }
   }
   if (report.records == 0) throw InputError(dataset.string(), "no frame has both a future and a disparity file");

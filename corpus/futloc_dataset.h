@@ -1,6 +1,7 @@
 // The paper's released dataset layout (corpus/futloc_layout.h) in and out:
 // `futureloc import futloc DIR -o manifest.jsonl` turns such a dataset into
-// frame records that `train` reads (predictor/frame_record.h), and
+// frame records that `train` and `eval` read (predictor/frame_record.h;
+// each names its scene, and split.json beside them keeps train/ and test/), and
 // `futureloc corpus export --format futloc` writes a corpus (or any set of
 // records with depth, a ground plane and camera-frame futures) in that
 // layout. docs/futloc_layout.md says the mapping and its precision.
@@ -27,7 +28,21 @@ struct FutlocImportOptions {
   bool rig_rectification =
       true;                    // rotate the trajectories by FutlocRigRectification(); false: they are rectified already
   bool undistort_fov = false;  // the disparities are in the FOV-distorted image: resample them into the pinhole
-  void Check() const;          // throws InputError("--<option>: ...")
+  // The record's scene (what `eval` splits and groups by): every sequence is
+  // `environment` ("indoor" or "outdoor") but those named in
+  // outdoor_sequences ("<sequence>" or "<split>/<sequence>"), which are outdoor.
+  std::string environment = "indoor";
+  std::vector<std::string> outdoor_sequences;
+  void Check() const;  // throws InputError("--<option>: ...")
+};
+
+// One imported sequence: the scene its records name (family "futloc", file
+// "<split>/<sequence>", also their unit) and the layout's side of it.
+struct FutlocImportedSequence {
+  std::string split;  // "train", "test" or "" (DIR is one sequence)
+  std::string scene;  // "<split>/<sequence>"
+  bool indoor = true;
+  size_t records = 0;
 };
 
 struct FutlocImportReport {
@@ -38,10 +53,11 @@ struct FutlocImportReport {
   size_t no_disparity = 0;  // frames whose disparity file is missing
   size_t short_future = 0;  // records whose future covers less than the 15 s horizon
   size_t without_up = 0;    // records whose up vector is zero (the plane is left to RANSAC)
+  std::vector<FutlocImportedSequence> imported;  // every sequence, in record order
 };
 
 // Reads DIR/train/<sequence>/ and DIR/test/<sequence>/ (or DIR itself when
-// it is one sequence), writes each frame's depth as a 16-bit millimetre PNG
+// it is one sequence), gives every record its scene, writes each frame's depth as a 16-bit millimetre PNG
 // under <manifest's directory>/futloc_depth/, then the manifest (last,
 // atomically). Throws InputError naming the file and the problem.
 FutlocImportReport ImportFutloc(const std::filesystem::path& dataset, const std::filesystem::path& manifest,

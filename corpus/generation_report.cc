@@ -11,13 +11,14 @@ GenerationTimes& GenerationTimes::operator+=(const GenerationTimes& o) {
   stereo += o.stereo;
   labels += o.labels;
   egospace += o.egospace;
+  futures += o.futures;
   write += o.write;
   return *this;
 }
 
 nlohmann::json GenerationTimes::ToJson() const {
-  return {{"scene", scene}, {"simulate", simulate}, {"render", render}, {"stereo", stereo},
-          {"labels", labels}, {"egospace", egospace}, {"write", write}};
+  return {{"scene", scene},   {"simulate", simulate}, {"render", render},   {"stereo", stereo},
+          {"labels", labels}, {"egospace", egospace}, {"futures", futures}, {"write", write}};
 }
 
 GenerationTimes GenerationTimes::FromJson(const nlohmann::json& j) {
@@ -29,6 +30,7 @@ GenerationTimes GenerationTimes::FromJson(const nlohmann::json& j) {
   t.labels = j.at("labels").get<double>();
   t.egospace = j.at("egospace").get<double>();
   t.write = j.at("write").get<double>();
+  t.futures = j.value("futures", 0.0);  // absent in shard summaries written before it was timed
   return t;
 }
 

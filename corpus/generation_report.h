@@ -15,7 +15,8 @@ namespace futureloc::corpus {
 // Seconds per stage, summed over frames.
 struct GenerationTimes {
   double scene = 0, simulate = 0, render = 0, stereo = 0, labels = 0, egospace = 0, write = 0;
-  double total() const { return scene + simulate + render + stereo + labels + egospace + write; }
+  double futures = 0;  // the plausible futures (sim/plausible_futures.h)
+  double total() const { return scene + simulate + render + stereo + labels + egospace + futures + write; }
   GenerationTimes& operator+=(const GenerationTimes& other);
   nlohmann::json ToJson() const;  // {"scene": s, ...} in pipeline order of keys (sorted by JSON)
   static GenerationTimes FromJson(const nlohmann::json& json);

@@ -23,7 +23,9 @@
 #include "scenes/families.h"
 #include "scenes/scene_io.h"
 #include "sim/collision_world.h"
+#include "sim/destination_choice.h"
 #include "sim/episode.h"
+#include "sim/plausible_futures.h"
 #include "sim/walkable_map.h"
 
 namespace futureloc::corpus {
@@ -60,6 +62,45 @@ std::vector<Eigen::Vector3d> FutureAfter(const sim::Episode& episode, size_t ste
   std::vector<Eigen::Vector3d> future;
   for (int j = 1; j <= points; ++j) future.push_back(FeetAt(episode, step + static_cast<size_t>(j) * stride));
   return future;
+}
+
+// The frame's plausible futures (sim/plausible_futures.h) in the record's
+// three frames: the true future first, as the record holds it; the others'
+// feet on the walkable map's ground.
+predictor::PlausibleFutureSet PlausibleFuturesAt(const sim::PlausibleFuturePlanner& planner,
+                                                 const sim::WalkableMap& map, const sim::Episode& episode, size_t step,
+                                                 const FrameInputs& inputs, const FrameProducts& products,
+                                                 const sim::PlausibleFutureOptions& options, uint64_t seed) {
+  const sim::WearerState state = sim::WearerStateAt(episode, step);
+  std::vector<Eigen::Vector2d> truth;
+  for (const Eigen::Vector3d& p : inputs.future_world) truth.emplace_back(p.x(), p.z());
+  const std::vector<sim::PlannedFuture> planned =
+      planner.Futures(state, truth, predictor::kTrajectoryRateHz, seed, options);
+
+  predictor::PlausibleFutureSet set;
+  set.true_index = 0;
+  const Rigid3 camera_from_world = inputs.world_from_camera.inverse();
+  for (size_t i = 0; i < planned.size(); ++i) {
+    predictor::PlausibleFuture future;
+    future.weight = planned[i].weight;
+    future.route_class = planned[i].route_class;
+    future.destination = planned[i].destination;
+    if (i == 0) {
+      future.world = products.future_world;
+      future.camera = products.future_camera;
+      future.ego = products.future_ego;
+    } else {
+      for (const Eigen::Vector2d& p : planned[i].points) {
+        const double ground = map.GroundHeight(p);
+        future.world.emplace_back(p.x(), std::isfinite(ground) ? ground : inputs.feet_world.y(), p.y());
+        future.camera.push_back(camera_from_world * future.world.back());
+      }
+      future.ego = predictor::FutureInEgoFrame(future.world, inputs.world_from_camera, products.true_frame,
+                                               static_cast<int>(future.world.size()));
+    }
+    set.futures.push_back(std::move(future));
+  }
+  return set;
 }
 
 // The record's fields other than the frame's files.
@@ -109,6 +150,7 @@ struct UnitGenerator::State {
   std::unique_ptr<scenes::Scene> scene;
   std::unique_ptr<sim::CollisionWorld> world;
   std::unique_ptr<sim::WalkableMap> map;
+  std::unique_ptr<sim::PlausibleFuturePlanner> futures;  // when the config keeps plausible futures
   std::unique_ptr<render::StereoRenderer> renderer;
   std::string renderer_scene;
   // External scenes as imported, by index: each is imported once per
@@ -128,6 +170,7 @@ struct UnitGenerator::State {
 
 void UnitGenerator::State::PrepareScene(const CorpusUnit& unit) {
   if (scene_name != unit.scene_name()) {
+    futures.reset();
     scene.reset();
     map.reset();
     world.reset();
@@ -147,6 +190,9 @@ void UnitGenerator::State::PrepareScene(const CorpusUnit& unit) {
     } catch (const InputError& e) {
       throw InputError(unit.name(), e.what());
     }
+    if (config.futures_count > 0)
+      futures = std::make_unique<sim::PlausibleFuturePlanner>(*world, *map, sim::SceneDestinations(*scene, *map),
+                                                              config.behaviour);
     scene_name = unit.scene_name();
   }
   std::error_code error;
@@ -222,11 +268,19 @@ std::optional<std::string> UnitGenerator::State::MakeFrame(const CorpusUnit& uni
   inputs.rendered = &rendered;
   const FrameProducts products = ComputeFrameProducts(setting, inputs);
   report.times += products.times;
+  std::optional<predictor::PlausibleFutureSet> plausible;
+  if (futures) {
+    watch.Restart();
+    plausible = PlausibleFuturesAt(*futures, *map, episode, step, inputs, products, config.Futures(),
+                                   MixSeed(MixSeed(unit.walker_seed, HashString("plausible-futures")), number));
+    report.times.futures += watch.Seconds();
+  }
 
   watch.Restart();
   predictor::FrameRecord record = RecordOf(
       unit, number, frame_id, std::string(scenes::EnvironmentName(scene->info.environment)),
       fs::relative(SceneFile(root, unit), root).generic_string(), config, setting.camera, episode, step, products);
+  record.plausible_futures = std::move(plausible);
   const std::string line = WriteFrame(root, unit_dir, FrameStem(number), config, rendered, products, record);
   report.times.write += watch.Seconds();
   return line;

@@ -1,5 +1,6 @@
 #include "corpus/labels.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -70,6 +71,27 @@ Image<uint8_t> LabelGroundRaster(const GroundLabelContext& context, const predic
       labels.at(c, r) = static_cast<uint8_t>(LabelGroundPoint(context, p.x(), p.y(), stats));
     }
   return labels;
+}
+
+Image<uint8_t> SemanticLabelImage(const LabelImage& codes) {
+  Image<uint8_t> out(codes.width(), codes.height());
+  for (size_t i = 0; i < codes.size(); ++i) out.data()[i] = static_cast<uint8_t>(scenes::LabelOf(codes.data()[i]));
+  return out;
+}
+
+Image<uint16_t> InstanceLabelImage(const LabelImage& codes) {
+  Image<uint16_t> out(codes.width(), codes.height());
+  for (size_t i = 0; i < codes.size(); ++i) {
+    const uint32_t code = codes.data()[i];
+    const uint32_t instance = scenes::InstanceOf(code);
+    uint32_t value = 0;
+    if (code != 0 && scenes::LabelOf(code) == scenes::PartLabel::kAgent && instance >= scenes::kAgentInstanceBase)
+      value = std::min<uint32_t>(kPersonInstance16 + (instance - scenes::kAgentInstanceBase), 0xFFFFu);
+    else if (code != 0)
+      value = std::min<uint32_t>(instance, kPersonInstance16 - 1u);
+    out.data()[i] = static_cast<uint16_t>(value);
+  }
+  return out;
 }
 
 }  // namespace futureloc::corpus

@@ -61,4 +61,17 @@ Image<uint8_t> LabelEgoSpaceGrid(const GroundLabelContext& context, const predic
 Image<uint8_t> LabelGroundRaster(const GroundLabelContext& context, const predictor::GroundRaster& raster,
                                  GroundLabelStats* stats = nullptr);
 
+// Per-pixel labels of the left image, as the corpus stores them (full mode;
+// docs/dataset.md, "Layout"): the renderer's part label per pixel
+// (scenes::PartLabel codes, 0 nothing), and an instance id per pixel in 16
+// bits: a scene object's own id while it is below kPersonInstance16, which
+// objects at or above it share (too many objects for 16 bits: external meshes
+// with tens of thousands of nodes); a person kPersonInstance16 + n, n its
+// instance id minus scenes::kAgentInstanceBase: the crowd member's number
+// from 1 (the pedestrian tracks' id minus 1; the wearer, 0, is never seen).
+// 0 is nothing.
+inline constexpr uint16_t kPersonInstance16 = 32768;
+Image<uint8_t> SemanticLabelImage(const LabelImage& codes);
+Image<uint16_t> InstanceLabelImage(const LabelImage& codes);
+
 }  // namespace futureloc::corpus

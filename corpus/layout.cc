@@ -11,6 +11,7 @@
 #include "corpus/labels.h"
 #include "predictor/ground_raster.h"
 #include "predictor/trajectory.h"
+#include "scenes/scene.h"
 
 namespace futureloc::corpus {
 namespace fs = std::filesystem;
@@ -49,6 +50,9 @@ std::string CorpusJsonText(const CorpusConfig& config) {
   for (const CorpusUnit& unit : CorpusUnits(config)) units.push_back(unit.name());
   nlohmann::json labels = nlohmann::json::object();
   for (int code = 0; code < kNumGroundLabels; ++code) labels[GroundLabelName(static_cast<GroundLabel>(code))] = code;
+  nlohmann::json part_labels = nlohmann::json::object();
+  for (int code = 0; code < scenes::kNumPartLabels; ++code)
+    part_labels[std::string(scenes::LabelName(static_cast<scenes::PartLabel>(code)))] = code;
   const predictor::GroundRaster raster;
   const nlohmann::json corpus = {
       {"format", "futureloc-corpus"},
@@ -56,7 +60,14 @@ std::string CorpusJsonText(const CorpusConfig& config) {
       {"config", config.ToJson()},
       {"units", units},
       {"ground_labels", labels},
-      {"ground_raster", {{"cell", raster.cell}, {"x_extent", raster.x_extent}, {"z_min", raster.z_min}, {"z_max", raster.z_max}}},
+      {"part_labels", part_labels},
+      {"instance_labels",
+       {{"people_from", kPersonInstance16},
+        {"meaning",
+         "a scene object's id below people_from (objects beyond it share people_from - 1); a person "
+         "people_from + n, n the crowd member's number from 1 (the ETH/UCY export's id - 1); 0 nothing"}}},
+      {"ground_raster",
+       {{"cell", raster.cell}, {"x_extent", raster.x_extent}, {"z_min", raster.z_min}, {"z_max", raster.z_max}}},
       {"future_rate_hz", predictor::kTrajectoryRateHz},
       {"horizon_s", predictor::kTrajectoryHorizonS}};
   return corpus.dump(2) + "\n";

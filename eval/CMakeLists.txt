@@ -11,12 +11,14 @@ futureloc_add_library(eval
     frames.cc
     methods/depth_retrieval.cc
     methods/egospace.cc
+    methods/egospace_nms.cc
     methods/external.cc
     methods/going_straight.cc
     methods/ground_plane_2d.cc
     methods/pure_2d.cc
     methods/registry.cc
     metrics.cc
+    multi_future.cc
     plot.cc
     report.cc
     scoring.cc

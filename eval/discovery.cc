@@ -190,6 +190,9 @@ uint64_t DiscoveryTally::Cells() const {
 
 void TallyDiscovery(const fs::path& corpus, const EvalFrame& f, const View& v, const predictor::Prediction& p,
                     float psi_threshold, DiscoveryTally& tally) {
+  // A training set's record has no exact labels: no cell to score (its
+  // report says discovery was not evaluated).
+  if (f.from_training_set) return;
   const NpyArray labels = ReadNpy(corpus / f.record.labels_ground, 1u << 20);
   const predictor::GroundRaster raster;
   if (labels.data.size() != static_cast<size_t>(raster.rows() * raster.columns()))

@@ -72,7 +72,8 @@ struct DiscoveryTally {
 // One test frame's cells under every detector, added to `tally`. `view` and
 // `prediction` are of the estimated frame (the main depth source); psi and
 // the maps are resampled at each true cell's ground point seen from it.
-// Throws InputError when the frame's labels do not fit the raster.
+// Throws InputError when the frame's labels do not fit the raster. A
+// training set's frame (no labels) adds nothing.
 void TallyDiscovery(const std::filesystem::path& corpus, const EvalFrame& frame, const View& view,
                     const predictor::Prediction& prediction, float psi_threshold, DiscoveryTally& tally);
 

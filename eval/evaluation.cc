@@ -36,6 +36,15 @@ constexpr double kMovingSpeed = 0.2;
 const std::vector<double> kProximityWeights = {0.0, 0.05, 0.1, 0.2, 0.5, 1.0};
 constexpr double kDefaultProximityWeight = 0.2;
 
+// The NMS row's candidate radii in metres (0: EgoSpace w/ opt.'s own order),
+// chosen by the mean validation precision over k = 1..kNmsLargestK; and the
+// radius used without validation scenes: epsilon, since two predictions
+// closer than epsilon largely match the same futures, so the second slot is
+// better spent elsewhere.
+const std::vector<double> kNmsRadii = {0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0};
+constexpr int kNmsLargestK = 5;
+constexpr double kDefaultNmsRadius = 1.5;
+
 // The frames of a split's sides that have the whole horizon: training
 // (train and validation scenes) and test.
 void FramesOfSplit(const std::vector<EvalFrame>& frames, const SceneSplit& split, int points, EvalContext& context,
@@ -65,6 +74,15 @@ std::vector<SceneSplit> MakeSplits(const std::vector<EvalFrame>& frames, const E
     throw InputError(corpus.string(), "needs at least two scenes of one environment to split into training and testing");
   for (SceneSplit& split : splits) AssignUnits(frames, split);
   return splits;
+}
+
+// Sets of plausible futures are scored on test frames only: the others' go
+// (about 10 kB a frame; most of a large corpus's frames train).
+void KeepFutureSetsOfTestFrames(const std::vector<SceneSplit>& folds, std::vector<EvalFrame>& frames) {
+  std::set<std::string> tested;
+  for (const SceneSplit& split : folds) tested.insert(split.test.begin(), split.test.end());
+  for (EvalFrame& f : frames)
+    if (!tested.count(f.scene)) f.record.plausible_futures.reset();
 }
 
 std::vector<std::string> UsableSources(const EvaluationOptions& options, const corpus::CorpusConfig& config,
@@ -164,11 +182,20 @@ struct TestOutcome {
   std::map<std::string, MethodOutput> methods;                          // main source
   std::map<std::string, std::map<std::string, MethodOutput>> ablation;  // source -> method
   std::unique_ptr<predictor::Prediction> discovery_prediction;          // main source
+  // A frame with a set of plausible futures: each method's coverage of it
+  // (main source), and the set's own sums.
+  std::map<std::string, CoverageCurves> coverage;
+  FutureSetTally future_set;
 };
 
 TestOutcome PredictFrame(const EvalContext& c, const std::vector<const Method*>& methods, size_t i) {
   TestOutcome out;
   for (const Method* method : methods) {
+    // A derived method follows from its base method's answer (below) when that was predicted.
+    if (!method->DerivedFrom().empty() && std::any_of(methods.begin(), methods.end(), [&](const Method* m) {
+          return m->name() == method->DerivedFrom();
+        }))
+      continue;
     const std::vector<std::string> sources = method->PerDepthSource() ? c.sources : std::vector<std::string>{c.main_source};
     for (const std::string& s : sources) {
       const bool main = s == c.main_source;
@@ -178,20 +205,60 @@ TestOutcome PredictFrame(const EvalContext& c, const std::vector<const Method*>&
       if (main) out.methods[method->name()] = std::move(r.output);
     }
   }
+  for (const Method* method : methods)
+    if (!method->DerivedFrom().empty() && !out.methods.count(method->name()))
+      out.methods[method->name()] = method->Derive(c, out.methods.at(method->DerivedFrom()));
   return out;
+}
+
+// A frame's set of plausible futures as sums for its walk: its ambiguity
+// and, per window and k, the best precision any method could have against it.
+FutureSetTally TallyFutureSet(const PlausibleFutureSet& set, const EvaluationOptions& options, double rate_hz) {
+  const std::vector<TimeWindow> windows = PaperWindows();
+  FutureSetTally t;
+  for (auto& row : t.best_possible) row.assign(BestPossibleKs().size(), 0.0);
+  t.frames = 1.0;
+  t.multi_class = set.ClassCount() >= 2 ? 1.0 : 0.0;
+  t.futures = static_cast<double>(set.futures.size());
+  t.classes = set.ClassCount();
+  for (int w = 0; w < 3; ++w)
+    for (size_t j = 0; j < BestPossibleKs().size(); ++j) {
+      bool exact = true;
+      t.best_possible[w][j] = BestPossiblePrecision(set, static_cast<size_t>(BestPossibleKs()[j]), windows[w], rate_hz,
+                                                    options.epsilon_m, &exact);
+      if (!exact) t.greedy = 1.0;
+    }
+  return t;
+}
+
+// What a frame's set of plausible futures adds to its outcome (nothing
+// without a set): computed beside the predictions, in parallel, and scored
+// with them in frame order.
+void MeasureAgainstFutureSet(const EvalFrame& f, const EvaluationOptions& options, TestOutcome& out) {
+  if (!f.record.plausible_futures) return;
+  const double rate_hz = predictor::TrajectoryOptions().rate_hz;
+  for (const auto& [method, output] : out.methods)
+    out.coverage[method] = CoverageOf(output, *f.record.plausible_futures, options.k_max, options.epsilon_m, rate_hz);
+  out.future_set = TallyFutureSet(*f.record.plausible_futures, options, rate_hz);
 }
 
 void Score(const EvalFrame& f, const TestOutcome& outcome, const EvaluationOptions& options, double rate_hz,
            EvaluationResult& result) {
   const std::string unit = UnitOf(f);
+  if (outcome.future_set.frames > 0.0) {
+    ++result.test_frames_with_futures;
+    result.future_set_units[unit].Add(outcome.future_set);
+  }
   for (const auto& [method, output] : outcome.methods)
     if (!output.changes.empty())
       result.optimisation_changes[method].insert(result.optimisation_changes[method].end(), output.changes.begin(),
                                                  output.changes.end());
   for (const std::string& group : {std::string(f.indoor ? "indoor" : "outdoor"), std::string("all")}) {
-    for (const auto& [method, output] : outcome.methods)
+    for (const auto& [method, output] : outcome.methods) {
+      const auto coverage = outcome.coverage.find(method);
       Accumulate(result.methods[method][group], output, f.truth, f.record.future_camera, unit, options.k_max,
-                 options.epsilon_m, rate_hz);
+                 options.epsilon_m, rate_hz, coverage == outcome.coverage.end() ? nullptr : &coverage->second);
+    }
     for (const auto& [source, methods] : outcome.ablation)
       for (const auto& [method, output] : methods)
         Accumulate(result.ablation[source][method][group], output, f.truth, f.record.future_camera, unit, options.k_max,
@@ -201,13 +268,46 @@ void Score(const EvalFrame& f, const TestOutcome& outcome, const EvaluationOptio
 
 std::vector<size_t> PanelFrames(const EvalContext& c, int panels) {
   std::vector<size_t> chosen;
-  if (!c.images || panels <= 0 || c.test.empty()) return chosen;
+  if (!c.images || panels <= 0 || c.test.empty() || c.test.front()->from_training_set) return chosen;
   for (int n = 0; n < panels; ++n) chosen.push_back(static_cast<size_t>(n) * c.test.size() / static_cast<size_t>(panels));
   return chosen;
 }
 
+// A group's sets of plausible futures: each figure a ratio of per-walk sums
+// over the walks' frames with a set; nothing when the group has none.
+void ScoreFutureSets(const std::map<std::string, FutureSetTally>& units, const GroupSample& sample,
+                     const std::string& group, EvaluationResult& result) {
+  const size_t n = sample.units().size();
+  std::vector<double> frames(n, 0.0), multi_class(n, 0.0), futures(n, 0.0), classes(n, 0.0);
+  std::array<std::vector<std::vector<double>>, 3> best;
+  for (auto& row : best) row.assign(BestPossibleKs().size(), std::vector<double>(n, 0.0));
+  FutureSetScores scores;
+  for (size_t u = 0; u < n; ++u) {
+    const auto it = units.find(sample.units()[u]);
+    if (it == units.end()) continue;
+    const FutureSetTally& t = it->second;
+    frames[u] = t.frames;
+    multi_class[u] = t.multi_class;
+    futures[u] = t.futures;
+    classes[u] = t.classes;
+    for (int w = 0; w < 3; ++w)
+      for (size_t j = 0; j < BestPossibleKs().size(); ++j) best[w][j][u] = t.best_possible[w][j];
+    scores.frames += static_cast<size_t>(t.frames);
+    scores.greedy_frames += static_cast<size_t>(t.greedy);
+  }
+  if (scores.frames == 0) return;
+  scores.multi_class_share = RatioCell(multi_class, frames, sample);
+  scores.mean_futures = RatioCell(futures, frames, sample);
+  scores.mean_classes = RatioCell(classes, frames, sample);
+  for (int w = 0; w < 3; ++w)
+    for (size_t j = 0; j < BestPossibleKs().size(); ++j)
+      scores.best_possible[w].push_back(RatioCell(best[w][j], frames, sample));
+  result.future_sets[group] = std::move(scores);
+}
+
 // Fractions, means and every reported cell's interval; the headline's
-// paired comparisons (pooled, k = 100).
+// paired comparisons (pooled, k = 100) and the NMS row's against its ranking
+// at small k.
 void FinishAll(EvaluationResult& result, const EvaluationOptions& options,
                const std::map<std::string, DiscoveryTally>& tally_by_unit) {
   for (auto& [method, groups] : result.methods)
@@ -222,6 +322,11 @@ void FinishAll(EvaluationResult& result, const EvaluationOptions& options,
   for (auto& [source, methods] : result.ablation)
     for (auto& [method, groups] : methods)
       for (auto& [group, scores] : groups) FillIntervals(scores, samples.at(group));
+  for (const auto& [group, sample] : samples) ScoreFutureSets(result.future_set_units, sample, group, result);
+  if (result.test_frames_with_futures == 0)
+    result.notes["multi_future"] =
+        "no test frame carries a set of plausible futures (a corpus generated without them): coverage and the best "
+        "possible precision are skipped";
   // Discovery: the environments and the pool with intervals over their walks
   // (the same draws as precision), each family without.
   for (const auto& [group, sample] : samples) {
@@ -238,13 +343,26 @@ void FinishAll(EvaluationResult& result, const EvaluationOptions& options,
     if (!result.discovery.count(family)) result.discovery[family] = ScoreDiscovery(walks, nullptr);
   // The paper's method against each other method, and its two EgoSpace rows against each other.
   const size_t column = ColumnOfK(100);
+  const std::string nms = "egospace_nms";
   for (const std::string& other : result.method_order) {
-    if (other == kDiscoveryMethod || !result.methods.count(kDiscoveryMethod)) continue;
+    // The NMS row is EgoSpace w/ opt. at k = 100 (k = -k) by construction: it is compared at small k below.
+    if (other == kDiscoveryMethod || other == nms || !result.methods.count(kDiscoveryMethod)) continue;
     for (int w = 0; w < 3; ++w)
       result.comparisons.push_back({kDiscoveryMethod, other, w,
                                     PrecisionDifference(result.methods.at(kDiscoveryMethod).at("all"),
                                                         result.methods.at(other).at("all"), w, column, samples.at("all"))});
   }
+  // NMS never moves the first trajectory, so k = 1 is EgoSpace w/ opt.'s too.
+  if (result.methods.count(nms) && result.methods.count(kDiscoveryMethod))
+    for (const int k : {5, 10})
+      for (int w = 0; w < 3; ++w) {
+        Comparison c{
+            nms, kDiscoveryMethod, w,
+            PrecisionDifference(result.methods.at(nms).at("all"), result.methods.at(kDiscoveryMethod).at("all"), w,
+                                ColumnOfK(k), samples.at("all")),
+            k};
+        result.nms_comparisons.push_back(c);
+      }
 }
 
 // Every test frame of one fold through every method, scored in frame order;
@@ -262,6 +380,7 @@ void PredictAndScore(const EvalContext& c, const std::vector<const Method*>& met
     ParallelFor(count, c.threads, [&](size_t j) {
       const size_t i = first + j;
       outcomes[j] = PredictFrame(c, methods, i);
+      MeasureAgainstFutureSet(*c.test[i], options, outcomes[j]);
       if (outcomes[j].discovery_prediction)
         TallyDiscovery(c.corpus, *c.test[i], c.TestView(c.main_source, i), *outcomes[j].discovery_prediction,
                        options.psi_threshold, tallies[j]);
@@ -306,49 +425,126 @@ EvalContext ValidationContext(const std::vector<EvalFrame>& frames, const EvalCo
   return v;
 }
 
-// The timing-keeping variant's weight, chosen on the first fold's validation
-// scenes: models trained on its other training scenes, each candidate scored
-// on the validation frames (pooled precision at k = min(100, -k), the mean of
-// the three windows; ties go to the smaller weight). No test frame is used.
-void ChooseProximityWeight(const std::vector<EvalFrame>& frames, const std::map<std::string, std::vector<View>>& views,
-                           const EvalContext& base, const EvaluationOptions& options, int points,
-                           EvaluationResult& result) {
+// The first fold's validation side, trained (ValidationContext): its models
+// trained on the training scenes other than the validation ones. Its test
+// side is empty when the split has no validation scenes.
+EvalContext TrainedValidationContext(const std::vector<EvalFrame>& frames,
+                                     const std::map<std::string, std::vector<View>>& views, const EvalContext& base,
+                                     int points, EvaluationResult& result) {
   EvalContext v = ValidationContext(frames, base, result.split, points);
   result.validation_frames = v.test.size();
+  if (v.test.empty() || v.train.empty()) return v;
+  PointViews(v, frames, views);
+  TrainModels(v, points, false);
+  return v;
+}
+
+// A method's answers on every validation frame (main source; an environment
+// without training scenes apart from its validation ones has no model: a miss).
+std::vector<MethodOutput> PredictValidation(const EvalContext& v, const Method& method) {
+  std::vector<MethodOutput> outputs(v.test.size());
+  ParallelFor(v.test.size(), v.threads, [&](size_t i) {
+    if (v.models.count(EvalContext::ModelKey(v.main_source, v.CategoryOf(v.test[i]->indoor))))
+      outputs[i] = method.Predict(v, i, v.main_source, false).output;
+  });
+  return outputs;
+}
+
+// One candidate's validation row: per window the pooled precision averaged
+// over k = k_low..k_high (a frame without a prediction is a miss), each a
+// ratio of per-walk sums, with intervals over the validation walks. For the
+// EgoSpace rows: their trajectories in the ego frame (`paths`).
+ValidationRow ScoreValidation(const EvalContext& v, const std::vector<MethodOutput>& outputs, int k_low, int k_high,
+                              double value, const EvaluationOptions& options, const GroupSample& sample) {
+  const double rate_hz = predictor::TrajectoryOptions().rate_hz;
+  const std::vector<TimeWindow> windows = PaperWindows();
+  std::map<std::string, size_t> walk_of;
+  for (size_t u = 0; u < sample.units().size(); ++u) walk_of[sample.units()[u]] = u;
+  const size_t walks = sample.units().size();
+  std::array<std::vector<double>, 3> precise;
+  for (auto& p : precise) p.assign(walks, 0.0);
+  std::vector<double> tries(walks, 0.0);  // frames x the k averaged over
+  for (size_t i = 0; i < v.test.size(); ++i) {
+    const size_t u = walk_of.at(UnitOf(*v.test[i]));
+    tries[u] += k_high - k_low + 1;
+    if (!outputs[i].predicted) continue;
+    for (int w = 0; w < 3; ++w) {
+      const std::vector<double> best =
+          BestMaxDistanceByK(outputs[i].paths, v.test[i]->truth, static_cast<size_t>(k_high), windows[w], rate_hz);
+      for (int k = k_low; k <= k_high; ++k) precise[w][u] += best[static_cast<size_t>(k - 1)] < options.epsilon_m;
+    }
+  }
+  ValidationRow row;
+  row.value = value;
+  std::vector<double> all_windows(walks, 0.0), all_tries(walks, 0.0);
+  for (int w = 0; w < 3; ++w) {
+    row.precision_interval[w] = RatioCell(precise[w], tries, sample);
+    row.precision[w] = row.precision_interval[w].value;
+    for (size_t u = 0; u < walks; ++u) {
+      all_windows[u] += precise[w][u];
+      all_tries[u] += tries[u];
+    }
+  }
+  row.score_interval = RatioCell(all_windows, all_tries, sample);
+  return row;
+}
+
+// The validation walks, resampled by environment, for the choices' intervals.
+GroupSample ValidationSample(const EvalContext& v, const EvaluationOptions& options) {
+  std::map<std::string, bool> unit_is_indoor;
+  for (const EvalFrame* f : v.test) unit_is_indoor[UnitOf(*f)] = f->indoor;
+  return GroupSample(unit_is_indoor, options.bootstrap, "all");
+}
+
+// Appends the row and keeps its candidate when it scores best so far (ties
+// go to the earlier, smaller candidate).
+void KeepBest(const ValidationRow& row, std::vector<ValidationRow>& rows, double& chosen) {
+  double best = -1.0;
+  for (const ValidationRow& earlier : rows) best = std::max(best, earlier.Score());
+  if (row.Score() > best + 1e-12) chosen = row.value;
+  rows.push_back(row);
+}
+
+// The timing-keeping variant's weight, chosen on the first fold's validation
+// scenes: each candidate scored on the validation frames (pooled precision
+// at k = min(100, -k), the mean of the three windows; ties go to the smaller
+// weight). No test frame is used.
+void ChooseProximityWeight(EvalContext& v, const EvaluationOptions& options, EvaluationResult& result) {
   if (v.test.empty() || v.train.empty()) {
     result.proximity_weight = kDefaultProximityWeight;
     result.notes["validation"] = fmt::format(
         "the split has no validation scenes (an environment needs two training scenes): the proximity weight is the "
-        "default {}, not a choice", kDefaultProximityWeight);
+        "default {} and the NMS radius the default {} m, not choices",
+        kDefaultProximityWeight, kDefaultNmsRadius);
     return;
   }
-  PointViews(v, frames, views);
-  TrainModels(v, points, false);
+  const GroupSample sample = ValidationSample(v, options);
   const auto method = MakeEgoSpaceProximity();
   const int k = std::min(100, options.k_max);
-  const double rate_hz = predictor::TrajectoryOptions().rate_hz;
-  double best = -1.0;
   for (const double weight : kProximityWeights) {
     v.proximity_weight = weight;
-    std::vector<MethodOutput> outputs(v.test.size());
-    ParallelFor(v.test.size(), v.threads, [&](size_t i) {
-      // An environment without training scenes apart from its validation ones has no model: a miss.
-      if (v.models.count(EvalContext::ModelKey(v.main_source, v.CategoryOf(v.test[i]->indoor))))
-        outputs[i] = method->Predict(v, i, v.main_source, false).output;
-    });
-    MethodScores scores;
-    for (size_t i = 0; i < v.test.size(); ++i)
-      Accumulate(scores, outputs[i], v.test[i]->truth, v.test[i]->record.future_camera, UnitOf(*v.test[i]), options.k_max,
-                 options.epsilon_m, rate_hz);
-    Finish(scores);
-    ValidationRow row;
-    row.value = weight;
-    for (int w = 0; w < 3; ++w) row.precision[w] = scores.precision[w][static_cast<size_t>(k - 1)];
-    result.proximity_validation.push_back(row);
-    if (row.Score() > best + 1e-12) {
-      best = row.Score();
-      result.proximity_weight = weight;
-    }
+    KeepBest(ScoreValidation(v, PredictValidation(v, *method), k, k, weight, options, sample),
+             result.proximity_validation, result.proximity_weight);
+  }
+}
+
+// The NMS row's radius, chosen on the same validation frames: EgoSpace w/
+// opt.'s rankings (predicted once; the radius only reorders them) reordered
+// with each candidate, scored by the pooled precision averaged over k =
+// 1..5 and the three windows (small k, where the conjecture is about; ties go
+// to the smaller radius, 0 being EgoSpace w/ opt. itself). No test frame is used.
+void ChooseNmsRadius(const EvalContext& v, const EvaluationOptions& options, EvaluationResult& result) {
+  if (v.test.empty() || v.train.empty()) {
+    result.nms_radius_m = kDefaultNmsRadius;  // ChooseProximityWeight's note says so
+    return;
+  }
+  const GroupSample sample = ValidationSample(v, options);
+  const std::vector<MethodOutput> ranked = PredictValidation(v, *MakeEgoSpace(/*optimize=*/true));
+  for (const double radius : kNmsRadii) {
+    std::vector<MethodOutput> reordered = ranked;
+    for (MethodOutput& o : reordered) ReorderByNonMaximumSuppression(o, radius);
+    KeepBest(ScoreValidation(v, reordered, 1, std::min(kNmsLargestK, options.k_max), radius, options, sample),
+             result.nms_validation, result.nms_radius_m);
   }
 }
 
@@ -474,6 +670,28 @@ void SweepGrid(const std::vector<EvalFrame>& frames, const EvalContext& base, co
 
 }  // namespace
 
+void FutureSetTally::Add(const FutureSetTally& other) {
+  frames += other.frames;
+  multi_class += other.multi_class;
+  futures += other.futures;
+  classes += other.classes;
+  greedy += other.greedy;
+  for (int w = 0; w < 3; ++w) {
+    best_possible[w].resize(other.best_possible[w].size(), 0.0);
+    for (size_t j = 0; j < other.best_possible[w].size(); ++j) best_possible[w][j] += other.best_possible[w][j];
+  }
+}
+
+const std::vector<int>& BestPossibleKs() {
+  static const std::vector<int> ks = [] {
+    std::vector<int> fixed;
+    for (const KColumn& c : ReportedColumns())
+      if (c.k > 0) fixed.push_back(c.k);
+    return fixed;
+  }();
+  return ks;
+}
+
 std::string EvalContext::CategoryOf(bool indoor) const { return mixed_model ? "mixed" : (indoor ? "indoor" : "outdoor"); }
 
 const predictor::Model& EvalContext::ModelOf(const std::string& source, const std::string& category) const {
@@ -518,7 +736,9 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
   options.Check();
   EvaluationResult result;
   const Stopwatch total;
-  const corpus::CorpusConfig config = corpus::ReadCorpusDirectoryConfig(corpus);
+  // A training set (records, no corpus.json): views from each record's depth, no labels (docs/futloc_layout.md).
+  const bool training_set = IsTrainingSet(corpus);
+  const corpus::CorpusConfig config = training_set ? corpus::CorpusConfig() : corpus::ReadCorpusDirectoryConfig(corpus);
   const bool images = config.mode == corpus::CorpusMode::kFull;
   const int points = predictor::TrajectoryOptions().Points();
   // Predictions from elsewhere: read, and refused if bad, before any work.
@@ -530,10 +750,13 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
         throw UsageError(fmt::format("--extra-method: two methods are named '{}'", extra.back()->name()));
   }
   Stopwatch stage;
-  const std::vector<EvalFrame> frames = ReadEvalFrames(corpus);
+  std::vector<EvalFrame> frames =
+      training_set ? ReadTrainingSetFrames(corpus, options.threads, result.notes) : ReadEvalFrames(corpus);
   result.folds = MakeSplits(frames, options, corpus);
+  KeepFutureSetsOfTestFrames(result.folds, frames);
   result.split = result.folds.front();
-  const std::vector<std::string> sources = UsableSources(options, config, images, result);
+  const std::vector<std::string> sources =
+      training_set ? TrainingSetSources(options.depth_sources) : UsableSources(options, config, images, result);
   result.main_source = sources.front();
   result.AddStage("reading", stage.Seconds());
 
@@ -582,8 +805,15 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
   result.AddStage("bases_and_gaze", stage.Seconds());
 
   stage.Restart();
-  ChooseProximityWeight(frames, views, contexts.front(), options, points, result);
-  for (EvalContext& c : contexts) c.proximity_weight = result.proximity_weight;
+  {
+    EvalContext validation = TrainedValidationContext(frames, views, contexts.front(), points, result);
+    ChooseProximityWeight(validation, options, result);
+    ChooseNmsRadius(validation, options, result);
+  }
+  for (EvalContext& c : contexts) {
+    c.proximity_weight = result.proximity_weight;
+    c.nms_radius_m = result.nms_radius_m;
+  }
   SweepGrid(frames, contexts.front(), options, points, result);
   result.AddStage("validation", stage.Seconds());
 
@@ -643,6 +873,7 @@ EvaluationResult Evaluate(const fs::path& corpus, const EvaluationOptions& optio
 
   stage.Restart();
   FinishAll(result, options, tally_by_unit);
+  if (training_set) result.discovery.clear();  // no labels: TallyDiscovery scored no cell
   for (size_t j = 0; j < extra.size(); ++j) {
     const MethodScores& s = result.methods.at(extra[j]->name()).at("all");
     result.method_notes[extra[j]->name()] = fmt::format("scored from {}: predictions for {} of its {} test frames; the others "
@@ -698,6 +929,11 @@ nlohmann::json KeyMetrics(const EvaluationResult& r) {
         for (size_t c = 0; c < s.precision_cells[w].size(); ++c)
           if (std::isfinite(s.precision_cells[w][c].value))
             m[fmt::format("precision/{}/{}/{}/{}", method, group, windows[w], columns[c].Name())] = s.precision_cells[w][c].value;
+      for (int w = 0; w < 3; ++w)
+        for (size_t c = 0; c < s.coverage_cells[w].size(); ++c)
+          if (std::isfinite(s.coverage_cells[w][c].value))
+            m[fmt::format("coverage/{}/{}/{}/{}", method, group, windows[w], columns[c].Name())] =
+                s.coverage_cells[w][c].value;
       if (s.min_ade.size() >= 20 && std::isfinite(s.min_ade[19])) {
         m[fmt::format("min_ade/{}/{}/k20", method, group)] = s.min_ade[19];
         m[fmt::format("min_fde/{}/{}/k20", method, group)] = s.min_fde[19];
@@ -729,6 +965,17 @@ nlohmann::json KeyMetrics(const EvaluationResult& r) {
       m[fmt::format("discovery/{}/{}/average_precision", key, DetectorName(static_cast<Detector>(k)))] =
           d.detectors[k].average_precision.value;
   }
+  for (const auto& [group, sets] : r.future_sets) {
+    for (int w = 0; w < 3; ++w)
+      for (size_t j = 0; j < sets.best_possible[w].size(); ++j)
+        m[fmt::format("best_possible_precision/{}/{}/k{}", group, windows[w], BestPossibleKs()[j])] =
+            sets.best_possible[w][j].value;
+    m[fmt::format("futures/{}/share_multi_class", group)] = sets.multi_class_share.value;
+    m[fmt::format("futures/{}/mean_futures", group)] = sets.mean_futures.value;
+    m[fmt::format("futures/{}/mean_classes", group)] = sets.mean_classes.value;
+  }
+  if (r.test_frames_with_futures > 0) m["frames/test_with_futures"] = r.test_frames_with_futures;
+  if (!r.nms_validation.empty() || r.methods.count("egospace_nms")) m["nms/radius_m"] = r.nms_radius_m;
   m["bases/pca_components_99"] = r.pca_components_99;
   m["frames/test"] = r.test_frames;
   m["frames/train"] = r.train_frames;

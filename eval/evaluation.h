@@ -50,18 +50,46 @@ struct EvaluationOptions {
 
 inline const std::vector<std::string> kGroups = {"indoor", "outdoor", "all"};
 
-// A paired comparison of two methods in the headline (pooled, k = 100).
+// A paired comparison of two methods (pooled; the headline's at k = 100).
 struct Comparison {
   std::string better_candidate, other;  // precision(better_candidate) - precision(other)
   int window = 0;
   Interval difference;
+  int k = 100;
 };
 
 // One candidate of a choice made on the validation scenes.
 struct ValidationRow {
-  double value = 0.0;                 // the candidate (the proximity weight)
-  std::array<double, 3> precision{};  // pooled, per window, at k = min(100, -k)
+  double value = 0.0;  // the candidate (the proximity weight, the NMS radius)
+  // Pooled, per window: precision at the choice's k (the proximity weight:
+  // k = min(100, -k)), or its mean over the choice's range of k (the NMS
+  // radius: k = 1..5), with intervals over validation walks.
+  std::array<double, 3> precision{};
+  std::array<Interval, 3> precision_interval;
+  Interval score_interval;  // Score() with its interval
   double Score() const { return (precision[0] + precision[1] + precision[2]) / 3.0; }
+};
+
+// The k of the best possible precision: the reported columns' fixed k.
+const std::vector<int>& BestPossibleKs();
+
+// One walk's sums over its test frames that carry a set of plausible futures
+// (eval/multi_future.h); every figure of FutureSetScores is a ratio of them.
+struct FutureSetTally {
+  double frames = 0.0;
+  double multi_class = 0.0;  // frames whose set has two or more homotopy classes
+  double futures = 0.0, classes = 0.0;
+  double greedy = 0.0;  // frames whose best possible precision was greedy at some k (too many subsets)
+  std::array<std::vector<double>, 3> best_possible;  // [window][BestPossibleKs() index]
+  void Add(const FutureSetTally& other);
+};
+
+// The sets of a group's test frames: how ambiguous the futures are, and the
+// best precision any method could have against them.
+struct FutureSetScores {
+  size_t frames = 0, greedy_frames = 0;
+  Interval multi_class_share, mean_futures, mean_classes;
+  std::array<std::vector<Interval>, 3> best_possible;  // [window][BestPossibleKs() index]
 };
 
 // One EgoSpace grid of the sweep, scored on the validation scenes with
@@ -111,6 +139,18 @@ struct EvaluationResult {
   // The timing-keeping variant's weight, and how each candidate did on the validation scenes.
   double proximity_weight = 0.0;
   std::vector<ValidationRow> proximity_validation;
+  // The NMS row's radius (metres), how each candidate did on the validation
+  // scenes, and the row against EgoSpace w/ opt. at small k (pooled, paired).
+  double nms_radius_m = 0.0;
+  std::vector<ValidationRow> nms_validation;
+  std::vector<Comparison> nms_comparisons;
+  // Multi-future ground truth, over the test frames that carry a set of
+  // plausible futures (none: skipped, and notes["multi_future"] says so):
+  // walk -> its sums, group -> its figures. Each method's coverage is in its
+  // MethodScores (coverage_cells).
+  size_t test_frames_with_futures = 0;
+  std::map<std::string, FutureSetTally> future_set_units;
+  std::map<std::string, FutureSetScores> future_sets;
   std::vector<GridRow> grid_sweep;  // empty unless asked for (and possible)
   size_t grid_sweep_walks = 0;      // the validation walks its intervals resample
   size_t validation_frames = 0;

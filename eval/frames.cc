@@ -7,7 +7,9 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/parallel.h"
 #include "core/random.h"
+#include "predictor/depth_input.h"
 
 namespace futureloc::eval {
 namespace fs = std::filesystem;
@@ -33,10 +35,96 @@ EvalFrame FrameOf(predictor::FrameRecord&& record) {
   f.true_frame = predictor::EgoFrame::FromGroundPlane(*record.ground_plane_camera);
   f.truth = record.future_ego;
   f.record = std::move(record);
+  // Sets of plausible futures are scored in the ego frame (and pure 2D's in
+  // the camera's): their world points, a third of a set's size, go now.
+  if (f.record.plausible_futures)
+    for (predictor::PlausibleFuture& future : f.record.plausible_futures->futures)
+      std::vector<Eigen::Vector3d>().swap(future.world);
   return f;
 }
 
 }  // namespace
+
+bool IsTrainingSet(const fs::path& directory) {
+  std::error_code error;
+  if (fs::is_regular_file(directory, error))
+    throw InputError(directory.string(), "is a file; give the directory that holds manifest.jsonl");
+  if (fs::is_regular_file(directory / "corpus.json", error)) return false;
+  if (fs::is_regular_file(directory / "manifest.jsonl", error)) return true;
+  throw InputError(directory.string(),
+                   "holds neither corpus.json (a corpus) nor manifest.jsonl (a training set, e.g. from futureloc "
+                   "import futloc)");
+}
+
+std::vector<EvalFrame> ReadTrainingSetFrames(const fs::path& directory, int threads,
+                                             std::map<std::string, std::string>& notes) {
+  const double rate_hz = predictor::TrajectoryOptions().rate_hz;
+  std::vector<EvalFrame> frames;
+  predictor::ForEachFrameRecord(directory, [&](predictor::FrameRecord&& record) {
+    const char* why = "(evaluating a training set: docs/futloc_layout.md)";
+    if (!record.scene)
+      throw InputError(record.source, fmt::format("the record has no 'scene', the unit of the split {}", why));
+    if (record.depth.empty()) throw InputError(record.source, fmt::format("the record has no 'depth' {}", why));
+    if (record.future_world.empty() || record.future_camera.empty())
+      throw InputError(record.source, fmt::format("the record has no 'future_world' or 'future_camera' {}", why));
+    if (std::abs(record.future_rate_hz - rate_hz) > 1e-9)
+      throw InputError(record.source, fmt::format("future_rate_hz {} differs from evaluation's {} Hz",
+                                                  record.future_rate_hz, rate_hz));
+    EvalFrame f;
+    f.scene = record.scene->file;
+    f.family = record.scene->family;
+    f.indoor = record.IsIndoor();
+    f.from_training_set = true;
+    f.record = std::move(record);
+    frames.push_back(std::move(f));
+  });
+  // The true ego frame: the record's plane, else RANSAC's on the depth.
+  std::vector<char> has_plane(frames.size(), 1);
+  ParallelFor(frames.size(), threads, [&](size_t i) {
+    EvalFrame& f = frames[i];
+    const predictor::FrameRecord& r = f.record;
+    if (r.ground_plane_camera) {
+      f.true_frame = predictor::EgoFrame::FromGroundPlane(*r.ground_plane_camera);
+    } else {
+      predictor::DepthInputOptions depth_options;
+      depth_options.scale = r.DepthScale();
+      predictor::GroundPlaneOptions ground;
+      ground.seed = r.frame;
+      const predictor::GroundPlaneResult fit = predictor::FitGroundPlane(
+          predictor::LoadDepth(r.Resolve(r.depth), r.intrinsics, depth_options), r.intrinsics, ground);
+      has_plane[i] = fit.found();
+      if (!fit.found()) return;
+      f.true_frame = predictor::EgoFrame::FromGroundPlane(fit.plane);
+      f.fitted_plane = fit.status;
+    }
+    f.truth = predictor::FutureInEgoFrame(r.future_world, r.world_from_camera, f.true_frame,
+                                          static_cast<int>(r.future_world.size()));
+  });
+  size_t fitted = 0, dropped = 0;
+  std::vector<EvalFrame> kept;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (!has_plane[i]) {
+      ++dropped;
+      continue;
+    }
+    fitted += frames[i].fitted_plane.has_value();
+    kept.push_back(std::move(frames[i]));
+  }
+  notes["exact"] = fmt::format(
+      "a training set has no exact depth: its one depth source ('stereo' in the tables) is each record's own depth "
+      "(for an imported dataset, the released disparity), seen in the record's ground plane ({} of {} frames) or, "
+      "where the record has none, in the plane RANSAC fits on that depth ({} frames)",
+      kept.size() - fitted, kept.size(), fitted);
+  notes["dp"] = "a training set has no stereo pairs to run the DP matcher on";
+  notes["occluded space discovery"] = "a training set has no exact ground labels (labels_ground) to score psi against";
+  notes["panels"] = "a training set's records have no images to draw the sample frames on";
+  if (dropped)
+    notes["frames without a ground plane"] = fmt::format(
+        "{} records have neither a ground plane nor depth on which RANSAC finds one: their future has no ego frame "
+        "to be scored in",
+        dropped);
+  return kept;
+}
 
 std::vector<EvalFrame> ReadEvalFrames(const fs::path& corpus) {
   if (!fs::is_regular_file(corpus / "manifest.jsonl"))
@@ -103,6 +191,21 @@ SceneSplit SplitScenes(const std::map<std::string, bool>& scene_is_indoor, doubl
     tests = std::min(tests, scenes.size() - (scenes.empty() ? 0 : 1));
     std::vector<std::string> train, validation;
     for (size_t i = 0; i < scenes.size(); ++i) (i < tests ? split.test : train).push_back(scenes[i]);
+    SetValidationApart(train, validation, validation_fraction);
+    split.train.insert(split.train.end(), train.begin(), train.end());
+    split.validation.insert(split.validation.end(), validation.begin(), validation.end());
+  }
+  SortSides(split);
+  return split;
+}
+
+SceneSplit SplitWithTestScenes(const std::map<std::string, bool>& scene_is_indoor, const std::set<std::string>& test,
+                               uint64_t seed, double validation_fraction) {
+  SceneSplit split;
+  for (const bool indoor : {true, false}) {
+    std::vector<std::string> train, validation;
+    for (const std::string& scene : ShuffledScenes(scene_is_indoor, indoor, seed))
+      (test.count(scene) ? split.test : train).push_back(scene);
     SetValidationApart(train, validation, validation_fraction);
     split.train.insert(split.train.end(), train.begin(), train.end());
     split.validation.insert(split.validation.end(), validation.begin(), validation.end());

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 
 #include "predictor/ego_frame.h"
 #include "predictor/frame_record.h"
+#include "predictor/ground_plane.h"
 #include "predictor/trajectory.h"
 
 namespace futureloc::eval {
@@ -24,12 +27,33 @@ struct EvalFrame {
   bool indoor = false;
   predictor::EgoFrame true_frame;
   predictor::Trajectory2d truth;  // the future in the true ego frame
+  // A training set's frame (ReadTrainingSetFrames): no corpus products, so
+  // its one view is computed from the record's depth in `true_frame`.
+  bool from_training_set = false;
+  // Set when `true_frame` is the plane RANSAC fitted on the depth (the record
+  // had none): how sure the fit was.
+  std::optional<predictor::GroundPlaneStatus> fitted_plane;
 };
 
 // Every frame of an indexed corpus (DIR/manifest.jsonl), through the frame
 // record reader. Throws InputError naming the record when a field that
-// evaluation needs is missing.
+// evaluation needs is missing. The plausible futures' world points are not
+// kept (evaluation scores them in the ego and camera frames).
 std::vector<EvalFrame> ReadEvalFrames(const std::filesystem::path& corpus);
+
+// Whether `directory` is a training set (frame records in manifest.jsonl and
+// no corpus.json, e.g. from `futureloc import futloc`) rather than a corpus.
+// Throws InputError naming it when it is neither.
+bool IsTrainingSet(const std::filesystem::path& directory);
+
+// Every frame of a training set. A record needs a scene (the unit of the
+// split), depth and its future (world and camera); its true ego frame is its
+// ground_plane_camera, else the plane RANSAC fits on its depth (seeded by its
+// frame id, as `futureloc train` fits it); a record with neither is left out.
+// `notes` gets what evaluation skips on a training set and why. Throws
+// InputError naming the record when a field is missing or wrong.
+std::vector<EvalFrame> ReadTrainingSetFrames(const std::filesystem::path& directory, int threads,
+                                             std::map<std::string, std::string>& notes);
 
 // Scenes are the unit of the split: no test scene's frame is ever trained on
 // or used for a choice. Walks (units) are the unit of sampling (the bootstrap).
@@ -48,6 +72,11 @@ struct SceneSplit {
 // at least one training scene remains.
 SceneSplit SplitScenes(const std::map<std::string, bool>& scene_is_indoor, double test_fraction, uint64_t seed,
                        double validation_fraction = 0.0);
+// The split a dataset gives (an imported layout's train/ and test/): the
+// `test` scenes as given; of each environment's other scenes, validation
+// scenes set apart as SplitScenes does.
+SceneSplit SplitWithTestScenes(const std::map<std::string, bool>& scene_is_indoor, const std::set<std::string>& test,
+                               uint64_t seed, double validation_fraction);
 // Leave-scenes-out cross-validation: each environment's shuffled scenes dealt
 // round-robin into `folds` folds; fold f tests its scenes and trains on the
 // others, so that every scene (of an environment with two or more) is tested once.

@@ -31,6 +31,7 @@ struct EvalContext {
   int threads = 2;
   bool mixed_model = false;  // every method uses the mixed model and retrieves from both environments
   double proximity_weight = 0.0;  // the timing-keeping variant's weight (chosen on the validation scenes)
+  double nms_radius_m = 0.0;      // the diversity row's suppression radius (chosen on the validation scenes)
   // The EgoSpace grid the views' maps are on and the models are trained
   // with (the default's, but for the grid sweep's candidates).
   predictor::EgoSpaceOptions egospace_grid;
@@ -76,6 +77,12 @@ class Method {
   // Called from several threads at once.
   virtual MethodResult Predict(const EvalContext& context, size_t test_index, const std::string& source,
                                bool want_prediction) const = 0;
+  // A method whose answer is another method's, transformed: that method's
+  // name ("" for none). The evaluation then derives it from that method's
+  // output for the same frame instead of predicting twice; Predict must
+  // give the same answer on its own.
+  virtual std::string DerivedFrom() const { return ""; }
+  virtual MethodOutput Derive(const EvalContext& context, MethodOutput base) const { return base; }
 };
 
 // The methods in the order of the paper's tables (eval/methods/registry.cc).

@@ -118,6 +118,81 @@ LinePlot GazePlot(const std::string& title, const std::string& x_label, double l
   return plot;
 }
 
+// A choice's validation table: every candidate's pooled precision per window
+// and their mean, with intervals over validation walks.
+void ValidationTable(Document& doc, const std::string& candidate, const std::vector<ValidationRow>& rows,
+                     double chosen) {
+  std::vector<std::vector<std::string>> cells;
+  for (const ValidationRow& row : rows)
+    cells.push_back({FormatNumber(row.value, 2) + (row.value == chosen ? " (chosen)" : ""),
+                     FormatInterval(row.precision_interval[0]), FormatInterval(row.precision_interval[1]),
+                     FormatInterval(row.precision_interval[2]), FormatInterval(row.score_interval)});
+  doc.Table({candidate + " (validation)", "0-5 s", "5-10 s", "10-15 s", "mean"}, cells);
+}
+
+// The k of the coverage tables.
+const int kCoverageKs[] = {1, 5, 10, 100};
+
+// Multi-future ground truth: what the test frames' sets of plausible futures
+// say about the corpus, and each method's coverage of them.
+void WriteMultiFuture(Document& doc, const EvaluationResult& r, const EvaluationOptions& options) {
+  if (r.future_sets.empty()) return;  // no test frame carries a set: notes["multi_future"] says so
+  doc.Heading(2, "Multi-future ground truth");
+  const FutureSetScores& all = r.future_sets.at("all");
+  doc.Paragraph(fmt::format(
+      "{} of the {} test frames carry a set of plausible futures: every future the simulated wearer could have "
+      "walked over the same 15 s, weighted by its behaviour model's choice probabilities and grouped into homotopy "
+      "classes (the true future is one of them; the first table says how ambiguous the sets are). *Coverage* at k "
+      "is the weighted share of a frame's futures that one of the first k predictions stays within {} m of over "
+      "the whole window: the expected precision when the truth is drawn from the set, so that predicting both of "
+      "two plausible routes is not scored as a coin flip. *Best possible* is the largest coverage that k "
+      "trajectories chosen among the set's own futures reach (exact by enumeration; greedy, a lower bound, for the "
+      "{} frames with too many choices): below 1, no method can be precise on every frame with that few "
+      "trajectories. Brackets: {:.0f}% intervals over test walks.",
+      r.test_frames_with_futures, r.test_frames, options.epsilon_m, all.greedy_frames,
+      100.0 * options.bootstrap.confidence));
+  std::vector<std::vector<std::string>> stats;
+  for (const std::string& group : kGroups) {
+    if (!r.future_sets.count(group)) continue;
+    const FutureSetScores& g = r.future_sets.at(group);
+    stats.push_back({group, std::to_string(g.frames), FormatInterval(g.multi_class_share),
+                     FormatInterval(g.mean_futures, 2), FormatInterval(g.mean_classes, 2)});
+  }
+  doc.Table({"Test frames", "with a set", "share with 2+ classes", "futures per frame", "classes per frame"}, stats);
+  std::vector<std::string> header = {"Best possible precision"};
+  std::vector<size_t> shown;
+  for (size_t j = 0; j < BestPossibleKs().size(); ++j)
+    if (BestPossibleKs()[j] <= 30) shown.push_back(j);  // larger k in metrics.json: sets rarely hold more futures
+  for (int w = 0; w < 3; ++w)
+    for (const size_t j : shown) header.push_back(fmt::format("{} k={}", kWindowNames[w], BestPossibleKs()[j]));
+  std::vector<std::vector<std::string>> best;
+  for (const std::string& group : kGroups) {
+    if (!r.future_sets.count(group)) continue;
+    std::vector<std::string> row = {group};
+    for (int w = 0; w < 3; ++w)
+      for (const size_t j : shown) row.push_back(FormatInterval(r.future_sets.at(group).best_possible[w][j]));
+    best.push_back(std::move(row));
+  }
+  doc.Table(header, best);
+  for (const std::string& group : kGroups) {
+    if (!r.future_sets.count(group)) continue;
+    std::vector<std::string> coverage_header = {fmt::format(
+        "Coverage, {} ({} frames with a set)", group == "all" ? "pooled" : group, r.future_sets.at(group).frames)};
+    for (int w = 0; w < 3; ++w)
+      for (const int k : kCoverageKs) coverage_header.push_back(fmt::format("{} k={}", kWindowNames[w], k));
+    std::vector<std::vector<std::string>> rows;
+    for (const std::string& method : r.method_order) {
+      const MethodScores* s = ScoresOf(r, method, group);
+      if (!s || s->coverage_cells[0].empty()) continue;
+      std::vector<std::string> row = {MethodTitle(method)};
+      for (int w = 0; w < 3; ++w)
+        for (const int k : kCoverageKs) row.push_back(FormatInterval(s->coverage_cells[w][ColumnOfK(k)]));
+      rows.push_back(std::move(row));
+    }
+    doc.Table(coverage_header, rows);
+  }
+}
+
 // The sentence the report may write about a paired difference.
 std::string Verdict(const Comparison& c, double confidence) {
   const std::string a = MethodTitle(c.better_candidate), b = MethodTitle(c.other);
@@ -142,7 +217,9 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
   EnsureDirectory(output);
   Document doc(output);
   doc.Heading(1, "futureloc evaluation report");
-  const std::string config_hash = corpus::BytesChecksum(corpus::ReadCorpusDirectoryConfig(corpus).ToJson().dump());
+  const std::string config_hash =
+      IsTrainingSet(corpus) ? "none: a training set"
+                            : corpus::BytesChecksum(corpus::ReadCorpusDirectoryConfig(corpus).ToJson().dump());
   const std::string corpus_checksum =
       fs::is_regular_file(corpus / "manifest.jsonl") ? corpus::FileChecksum(corpus / "manifest.jsonl") : "none";
   std::string models;
@@ -254,6 +331,8 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
     doc.Paragraph(text);
   }
 
+  WriteMultiFuture(doc, r, options);
+
   // minADE / minFDE.
   doc.Heading(2, "minADE and minFDE (metres, whole 15 s horizon)");
   {
@@ -363,13 +442,35 @@ void WriteReport(const EvaluationResult& r, const EvaluationOptions& options, co
                                 "training scenes; the mean of the three windows' pooled precision at k = {}), "
                                 "never on test scenes; w = 0 is the paper's cost.",
                                 r.validation_frames, std::min(100, options.k_max)));
-      std::vector<std::vector<std::string>> rows;
-      for (const ValidationRow& row : r.proximity_validation)
-        rows.push_back({FormatNumber(row.value, 2) + (row.value == r.proximity_weight ? " (chosen)" : ""),
-                        FormatNumber(row.precision[0]), FormatNumber(row.precision[1]), FormatNumber(row.precision[2]),
-                        FormatNumber(row.Score())});
-      doc.Table({"w (validation)", "0-5 s", "5-10 s", "10-15 s", "mean"}, rows);
+      ValidationTable(doc, "w", r.proximity_validation, r.proximity_weight);
     }
+  }
+
+  // The diversity step.
+  if (r.methods.count("egospace_nms")) {
+    doc.Heading(2, "Diversity: EgoSpace w/ opt. + NMS");
+    std::string text = fmt::format(
+        "The paper conjectures that diverse predictions raise precision at small k. EgoSpace w/ opt. + NMS is "
+        "EgoSpace w/ opt.'s ranking reordered by greedy non-maximum suppression: walking the ranking, a trajectory "
+        "within r of one already kept (max distance over the 15 s) is deferred behind the kept ones, order kept "
+        "within both, so the list keeps its length, and precision at k = 1 (the first is always kept) and at k = {} "
+        "is unchanged; r = {} m here. ",
+        options.k_max, r.nms_radius_m);
+    if (r.nms_validation.empty()) {
+      doc.Paragraph(text + "No validation scenes: r is the default, not a choice.");
+    } else {
+      doc.Paragraph(text + fmt::format("r was chosen on the validation scenes ({} frames; the mean over k = 1..{} and "
+                                       "the three windows of the pooled precision), never on test scenes; r = 0 is "
+                                       "EgoSpace w/ opt.'s own order. Brackets: intervals over validation walks.",
+                                       r.validation_frames, std::min(5, options.k_max)));
+      ValidationTable(doc, "r, m", r.nms_validation, r.nms_radius_m);
+    }
+    std::string verdicts;
+    for (const Comparison& c : r.nms_comparisons)
+      if (c.k <= options.k_max)
+        verdicts +=
+            fmt::format("{}, k = {}: {} ", kWindowNames[c.window], c.k, Verdict(c, options.bootstrap.confidence));
+    if (!verdicts.empty()) doc.Paragraph("On the test walks, paired: " + verdicts);
   }
 
   // The EgoSpace grid, swept on the validation scenes.

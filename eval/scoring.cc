@@ -34,10 +34,15 @@ namespace {
 
 template <class Path>
 void AccumulatePaths(MethodScores& s, UnitTally& unit, const std::vector<Path>& paths, const Path& truth, size_t pool,
-                     int k_max, double epsilon, double rate_hz) {
+                     int k_max, double epsilon, double rate_hz, const CoverageCurves* coverage) {
   const std::vector<TimeWindow> windows = PaperWindows();
   const std::vector<KColumn>& columns = ReportedColumns();
   for (int w = 0; w < 3; ++w) {
+    if (coverage)
+      for (size_t c = 0; c < columns.size(); ++c) {
+        const int k = columns[c].KFor(pool);
+        if (k <= k_max) unit.covered[w][c] += (*coverage)[w][static_cast<size_t>(k - 1)];
+      }
     const std::vector<double> best = BestMaxDistanceByK(paths, truth, static_cast<size_t>(k_max), windows[w], rate_hz);
     for (int k = 0; k < k_max; ++k) s.precision[w][k] += best[k] < epsilon;
     for (size_t c = 0; c < columns.size(); ++c) {
@@ -59,8 +64,25 @@ void AccumulatePaths(MethodScores& s, UnitTally& unit, const std::vector<Path>& 
 
 }  // namespace
 
+CoverageCurves CoverageOf(const MethodOutput& o, const PlausibleFutureSet& set, int k_max, double epsilon,
+                          double rate_hz) {
+  CoverageCurves curves;
+  const std::vector<TimeWindow> windows = PaperWindows();
+  const size_t max_k = static_cast<size_t>(k_max);
+  for (int w = 0; w < 3; ++w) {
+    if (!o.predicted)
+      curves[w].assign(max_k, 0.0);
+    else if (!o.camera_paths.empty())
+      curves[w] = CoverageByK(o.camera_paths, set, max_k, windows[w], rate_hz, epsilon);
+    else
+      curves[w] = CoverageByK(o.paths, set, max_k, windows[w], rate_hz, epsilon);
+  }
+  return curves;
+}
+
 void Accumulate(MethodScores& s, const MethodOutput& o, const Trajectory2d& truth, const Trajectory3d& truth_camera,
-                const std::string& unit_name, int k_max, double epsilon, double rate_hz) {
+                const std::string& unit_name, int k_max, double epsilon, double rate_hz,
+                const CoverageCurves* coverage) {
   const size_t columns = ReportedColumns().size();
   if (s.min_ade.empty()) {
     for (auto& curve : s.precision) curve.assign(static_cast<size_t>(k_max), 0.0);
@@ -73,18 +95,25 @@ void Accumulate(MethodScores& s, const MethodOutput& o, const Trajectory2d& trut
     unit.ade.assign(columns, 0.0);
     unit.fde.assign(columns, 0.0);
     unit.beyond_k.assign(columns, 0.0);
+    for (auto& row : unit.covered) row.assign(columns, 0.0);
+    unit.set_beyond_k.assign(columns, 0.0);
   }
   ++s.frames;
   unit.frames += 1.0;
   // A pool share whose k was not computed makes its column unavailable, predicted or not.
   for (size_t c = 0; c < columns; ++c) unit.beyond_k[c] += ReportedColumns()[c].KFor(o.pool) > k_max;
-  if (!o.predicted) return;
+  if (coverage) {
+    ++s.set_frames;
+    unit.set_frames += 1.0;
+    for (size_t c = 0; c < columns; ++c) unit.set_beyond_k[c] += ReportedColumns()[c].KFor(o.pool) > k_max;
+  }
+  if (!o.predicted) return;  // a miss: precise nowhere, nothing of the set covered
   ++s.predicted;
   unit.predicted += 1.0;
   if (!o.camera_paths.empty())
-    AccumulatePaths(s, unit, o.camera_paths, truth_camera, o.pool, k_max, epsilon, rate_hz);
+    AccumulatePaths(s, unit, o.camera_paths, truth_camera, o.pool, k_max, epsilon, rate_hz, coverage);
   else
-    AccumulatePaths(s, unit, o.paths, truth, o.pool, k_max, epsilon, rate_hz);
+    AccumulatePaths(s, unit, o.paths, truth, o.pool, k_max, epsilon, rate_hz, coverage);
 }
 
 void Finish(MethodScores& s) {
@@ -115,7 +144,7 @@ struct PerUnit {
   bool available = true;  // false when a frame's k exceeded the computed k_max
 };
 
-enum class Figure { kPrecision, kAde, kFde };
+enum class Figure { kPrecision, kAde, kFde, kCoverage };
 
 PerUnit Extract(const MethodScores& s, const GroupSample& sample, Figure figure, int window, size_t column) {
   PerUnit out;
@@ -127,7 +156,7 @@ PerUnit Extract(const MethodScores& s, const GroupSample& sample, Figure figure,
       continue;
     }
     const UnitTally& u = it->second;
-    if (u.beyond_k[column] > 0.0) out.available = false;
+    if ((figure == Figure::kCoverage ? u.set_beyond_k : u.beyond_k)[column] > 0.0) out.available = false;
     switch (figure) {
       case Figure::kPrecision:
         out.numerator.push_back(u.precise[static_cast<size_t>(window)][column]);
@@ -140,6 +169,10 @@ PerUnit Extract(const MethodScores& s, const GroupSample& sample, Figure figure,
       case Figure::kFde:
         out.numerator.push_back(u.fde[column]);
         out.denominator.push_back(u.predicted);
+        break;
+      case Figure::kCoverage:
+        out.numerator.push_back(u.covered[static_cast<size_t>(window)][column]);
+        out.denominator.push_back(u.set_frames);
         break;
     }
   }
@@ -154,9 +187,18 @@ Interval Checked(Interval interval, const GroupSample& sample) {
   return interval;
 }
 
+}  // namespace
+
+Interval RatioCell(const std::vector<double>& numerator, const std::vector<double>& denominator,
+                   const GroupSample& sample) {
+  return Checked(RatioInterval(numerator, denominator, sample.draws()), sample);
+}
+
+namespace {
+
 Interval CellOf(const MethodScores& s, const GroupSample& sample, Figure figure, int window, size_t column) {
   const PerUnit values = Extract(s, sample, figure, window, column);
-  return values.available ? Checked(RatioInterval(values.numerator, values.denominator, sample.draws()), sample) : Unavailable();
+  return values.available ? RatioCell(values.numerator, values.denominator, sample) : Unavailable();
 }
 
 }  // namespace
@@ -175,6 +217,11 @@ void FillIntervals(MethodScores& s, const GroupSample& sample) {
   for (int w = 0; w < 3; ++w) {
     s.precision_cells[w].clear();
     for (size_t c = 0; c < columns; ++c) s.precision_cells[w].push_back(CellOf(s, sample, Figure::kPrecision, w, c));
+  }
+  for (int w = 0; w < 3; ++w) {
+    s.coverage_cells[w].clear();
+    if (s.set_frames == 0) continue;  // no set in the group: no coverage to report
+    for (size_t c = 0; c < columns; ++c) s.coverage_cells[w].push_back(CellOf(s, sample, Figure::kCoverage, w, c));
   }
   s.ade_cells.clear();
   s.fde_cells.clear();

@@ -11,6 +11,7 @@
 
 #include "eval/bootstrap.h"
 #include "eval/metrics.h"
+#include "eval/multi_future.h"
 
 namespace futureloc::eval {
 
@@ -53,6 +54,11 @@ struct UnitTally {
   std::array<std::vector<double>, 3> precise;  // [window][column]: frames precise
   std::vector<double> ade, fde;                // [column]: summed over predicted frames
   std::vector<double> beyond_k;                // [column]: frames whose k exceeded the computed k_max
+  // The frames that carry a set of plausible futures, and their summed
+  // coverage of it ([window][column], eval/multi_future.h).
+  double set_frames = 0.0;
+  std::array<std::vector<double>, 3> covered;
+  std::vector<double> set_beyond_k;  // [column]: set frames whose k exceeded the computed k_max
 };
 
 struct MethodScores {
@@ -66,13 +72,26 @@ struct MethodScores {
   // pool share's k exceeded the computed k_max.
   std::array<std::vector<Interval>, 3> precision_cells;
   std::vector<Interval> ade_cells, fde_cells;
+  size_t set_frames = 0;  // frames with a set of plausible futures
+  // Coverage of the sets per [window][column], with intervals; empty when no
+  // frame of the group carries a set.
+  std::array<std::vector<Interval>, 3> coverage_cells;
 };
+
+// One frame's coverage of its set of plausible futures by a method's output,
+// per window at k = 1..k_max (CoverageByK; all 0 without a prediction):
+// computed once per frame, then accumulated into each of its groups.
+using CoverageCurves = std::array<std::vector<double>, 3>;
+CoverageCurves CoverageOf(const MethodOutput& output, const PlausibleFutureSet& set, int k_max, double epsilon_m,
+                          double rate_hz);
 
 // Adds one frame's outcome (sums; Finish turns them into fractions and means).
 // A frame without a prediction counts as imprecise. `truth_camera` is the
-// future in the test camera's coordinates (for camera_paths).
-void Accumulate(MethodScores& scores, const MethodOutput& output, const Trajectory2d& truth, const Trajectory3d& truth_camera,
-                const std::string& unit, int k_max, double epsilon_m, double rate_hz);
+// future in the test camera's coordinates (for camera_paths). `coverage`,
+// when the frame carries a set of plausible futures, is its CoverageOf.
+void Accumulate(MethodScores& scores, const MethodOutput& output, const Trajectory2d& truth,
+                const Trajectory3d& truth_camera, const std::string& unit, int k_max, double epsilon_m, double rate_hz,
+                const CoverageCurves* coverage = nullptr);
 void Finish(MethodScores& scores);
 
 // The walks of one group (all its methods saw the same test frames), in a
@@ -93,6 +112,11 @@ class GroupSample {
   BootstrapDraws draws_;
   bool resamplable_ = false;
 };
+
+// sum(numerator) / sum(denominator) over the sample's units (in its order),
+// with its interval when the sample can be resampled.
+Interval RatioCell(const std::vector<double>& numerator, const std::vector<double>& denominator,
+                   const GroupSample& sample);
 
 // Fills the cells and their intervals from the unit sums.
 void FillIntervals(MethodScores& scores, const GroupSample& sample);

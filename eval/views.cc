@@ -1,5 +1,6 @@
 #include "eval/views.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -53,7 +54,34 @@ DepthImage ExactDepth(const fs::path& corpus, const predictor::FrameRecord& r) {
   return StoredDepth(corpus / r.depth_exact, r.DepthScale());
 }
 
+// A training set's frame: the map from the record's depth, read as `train`
+// reads it (predictor/training_set.cc), in the frame's one plane.
+View TrainingSetView(const EvalFrame& f, const std::string& source, const predictor::EgoSpaceOptions& grid,
+                     bool keep_depth) {
+  if (source != "stereo")
+    throw Error("a training set has one depth source, stereo (the record's depth), not " + source);
+  const predictor::FrameRecord& r = f.record;
+  predictor::DepthInputOptions depth_options;
+  depth_options.scale = r.DepthScale();
+  DepthImage depth = predictor::LoadDepth(r.Resolve(r.depth), r.intrinsics, depth_options);
+  View v;
+  v.frame = f.true_frame;
+  v.map = predictor::ComputeEgoSpace(depth, r.intrinsics, v.frame, grid);
+  v.ok = true;
+  v.doubtful_plane = f.fitted_plane == predictor::GroundPlaneStatus::kDoubtful;
+  if (keep_depth) v.depth = std::move(depth);
+  return v;
+}
+
 }  // namespace
+
+std::vector<std::string> TrainingSetSources(const std::vector<std::string>& requested) {
+  if (std::find(requested.begin(), requested.end(), "stereo") == requested.end())
+    throw UsageError(
+        "--depth-sources: a training set (no corpus.json) has one depth source, its records' depth, named stereo: "
+        "give --depth-sources stereo");
+  return {"stereo"};
+}
 
 void DisparityErrors::Add(const DisparityErrors& o) {
   exact_pixels += o.exact_pixels;
@@ -64,6 +92,7 @@ void DisparityErrors::Add(const DisparityErrors& o) {
 
 View ViewOf(const fs::path& corpus, const EvalFrame& f, const std::string& source, const corpus::CorpusConfig& config,
             bool keep_depth, bool compare_depth) {
+  if (f.from_training_set) return TrainingSetView(f, source, predictor::EgoSpaceOptions(), keep_depth);
   const predictor::FrameRecord& r = f.record;
   View v;
   if (source == "exact") {
@@ -106,6 +135,7 @@ View ViewOf(const fs::path& corpus, const EvalFrame& f, const std::string& sourc
 
 View ViewOnGrid(const fs::path& corpus, const EvalFrame& f, const std::string& source,
                 const predictor::EgoSpaceOptions& grid) {
+  if (f.from_training_set) return TrainingSetView(f, source, grid, false);
   const predictor::FrameRecord& r = f.record;
   View v;
   if (source == "exact") {

@@ -2,7 +2,9 @@
 // the map is in. "exact": the corpus's map from exact depth, in the true
 // plane. "stereo": the corpus's map from its stereo depth, in the plane
 // RANSAC found on it. "dp": the paper's scan-line matcher run on the stored
-// pair now, then RANSAC and the map (full corpora only).
+// pair now, then RANSAC and the map (full corpora only). A training set's
+// frame has one source, "stereo": the map computed now from the record's
+// depth in the frame's true plane (EvalFrame::from_training_set).
 #pragma once
 
 #include <filesystem>
@@ -58,6 +60,11 @@ struct PlaneCounts {
   }
 };
 
+// A training set's one depth source (ReadTrainingSetFrames): each record's
+// depth, named "stereo" so that the tables and metrics keep their keys.
+// Throws UsageError when `requested` (--depth-sources) leaves it out.
+std::vector<std::string> TrainingSetSources(const std::vector<std::string>& requested);
+
 // compare_depth: also the source's disparity errors against the exact depth
 // (full corpora; stereo and dp).
 View ViewOf(const std::filesystem::path& corpus, const EvalFrame& frame, const std::string& source,
@@ -65,7 +72,7 @@ View ViewOf(const std::filesystem::path& corpus, const EvalFrame& frame, const s
 
 // The view's map computed again on another EgoSpace grid from the stored
 // depth ("stereo": the stereo depth in its stored plane; "exact": the exact
-// depth in the true plane). Full corpora only (the grid sweep).
+// depth in the true plane). Full corpora and training sets (the grid sweep).
 View ViewOnGrid(const std::filesystem::path& corpus, const EvalFrame& frame, const std::string& source,
                 const predictor::EgoSpaceOptions& grid);
 

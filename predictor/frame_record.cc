@@ -17,11 +17,38 @@ namespace {
 // One record is a few kilobytes (30 future points three times and a dozen
 // file entries); a megabyte is a broken file, not a record.
 constexpr size_t kMaxRecordBytes = size_t{1} << 20;
+// A set of plausible futures at its largest is about 100 kB at this count.
+constexpr size_t kMaxPlausibleFutures = 64;
 
 nlohmann::json PointsJson(const std::vector<Eigen::Vector3d>& points) {
   nlohmann::json array = nlohmann::json::array();
   for (const Eigen::Vector3d& p : points) array.push_back({p.x(), p.y(), p.z()});
   return array;
+}
+
+// Plausible futures are stored to the millimetre: eight of them in three
+// frames would otherwise make up most of a features-mode record.
+double Millimetres(double metres) { return std::round(metres * 1000.0) / 1000.0; }
+
+nlohmann::json RoundedPointsJson(const std::vector<Eigen::Vector3d>& points) {
+  nlohmann::json array = nlohmann::json::array();
+  for (const Eigen::Vector3d& p : points) array.push_back({Millimetres(p.x()), Millimetres(p.y()), Millimetres(p.z())});
+  return array;
+}
+
+nlohmann::json PlausibleFuturesJson(const PlausibleFutureSet& set) {
+  nlohmann::json futures = nlohmann::json::array();
+  for (const PlausibleFuture& f : set.futures) {
+    nlohmann::json ego = nlohmann::json::array();
+    for (const Eigen::Vector2d& p : f.ego) ego.push_back({Millimetres(p.x()), Millimetres(p.y())});
+    futures.push_back({{"weight", std::round(f.weight * 1e6) / 1e6},
+                       {"class", f.route_class},
+                       {"destination", f.destination},
+                       {"world", RoundedPointsJson(f.world)},
+                       {"camera", RoundedPointsJson(f.camera)},
+                       {"ego", ego}});
+  }
+  return {{"true_index", set.true_index}, {"futures", futures}};
 }
 
 nlohmann::json PlaneJson(const GroundPlaneModel& plane) {
@@ -90,6 +117,58 @@ class RecordReader {
     return points;
   }
 
+  // The set of plausible futures: at most kMaxPlausibleFutures, each with
+  // `points` points in all three frames, weights in [0, 1] summing to 1,
+  // classes numbered from 0 and the true future's index inside the set.
+  PlausibleFutureSet PlausibleFutures(const nlohmann::json& value, size_t points) const {
+    const char* key = "plausible_futures";
+    if (points == 0) throw InputError(source_, fmt::format("{} needs a future_world to match", key));
+    if (!value.is_object() || !value.contains("futures") || !value.contains("true_index") ||
+        !value["futures"].is_array() || !value["true_index"].is_number_integer() ||
+        value["true_index"].get<int64_t>() < 0)
+      throw InputError(source_, fmt::format("{} must be {{\"true_index\": i, \"futures\": [...]}}", key));
+    const nlohmann::json& array = value["futures"];
+    if (array.empty() || array.size() > kMaxPlausibleFutures)
+      throw InputError(source_, fmt::format("{} must hold 1 to {} futures, not {}", key, kMaxPlausibleFutures, array.size()));
+    PlausibleFutureSet set;
+    set.true_index = value["true_index"].get<size_t>();
+    if (set.true_index >= array.size())
+      throw InputError(source_, fmt::format("{}: true_index {} is outside its {} futures", key, set.true_index, array.size()));
+    double total = 0.0;
+    for (const nlohmann::json& entry : array) {
+      if (!entry.is_object()) throw InputError(source_, fmt::format("{} holds a future that is not an object", key));
+      PlausibleFuture f;
+      f.weight = Finite(entry.at("weight"), "plausible_futures weight");
+      if (f.weight < 0.0 || f.weight > 1.0) throw InputError(source_, fmt::format("{}: a weight outside [0, 1]", key));
+      total += f.weight;
+      const nlohmann::json& route_class = entry.at("class");
+      if (!route_class.is_number_integer())
+        throw InputError(source_, fmt::format("{}: a class that is not an integer", key));
+      f.route_class = static_cast<int>(std::clamp<int64_t>(route_class.get<int64_t>(), -1, 1 << 20));
+      if (f.route_class < 0 || static_cast<size_t>(f.route_class) >= array.size())
+        throw InputError(source_, fmt::format("{}: class {} is not between 0 and the set's size", key, f.route_class));
+      f.destination = entry.at("destination").get<std::string>();
+      f.world = Points3(entry.at("world"), "plausible_futures world");
+      f.camera = Points3(entry.at("camera"), "plausible_futures camera");
+      f.ego = Points2(entry.at("ego"), "plausible_futures ego");
+      if (f.world.size() != points || f.camera.size() != points || f.ego.size() != points)
+        throw InputError(source_, fmt::format("{}: every future needs {} points in world, camera and ego, as future_world has",
+                                              key, points));
+      set.futures.push_back(std::move(f));
+    }
+    if (std::abs(total - 1.0) > 1e-3)
+      throw InputError(source_, fmt::format("{}: the weights sum to {:.6f}, not 1", key, total));
+    // Classes are numbered 0, 1, ... without gaps; the true future's is 0.
+    std::vector<bool> used(set.futures.size(), false);
+    for (const PlausibleFuture& f : set.futures) used[static_cast<size_t>(f.route_class)] = true;
+    const auto first_unused = std::find(used.begin(), used.end(), false);
+    if (std::any_of(first_unused, used.end(), [](bool u) { return u; }))
+      throw InputError(source_, fmt::format("{}: the classes skip a number", key));
+    if (set.futures[set.true_index].route_class != 0)
+      throw InputError(source_, fmt::format("{}: the true future's class must be 0", key));
+    return set;
+  }
+
   std::optional<GroundPlaneModel> Plane(const char* key) const {
     const nlohmann::json* value = Find(key);
     if (value == nullptr) return std::nullopt;
@@ -114,6 +193,12 @@ class RecordReader {
 };
 
 }  // namespace
+
+int PlausibleFutureSet::ClassCount() const {
+  int classes = 0;
+  for (const PlausibleFuture& f : futures) classes = std::max(classes, f.route_class + 1);
+  return classes;
+}
 
 nlohmann::json FrameRecord::ToJson() const {
   nlohmann::json j;
@@ -152,6 +237,7 @@ nlohmann::json FrameRecord::ToJson() const {
     for (const Eigen::Vector2d& p : future_ego) ego.push_back({p.x(), p.y()});
     j["future_ego"] = ego;
   }
+  if (plausible_futures) j["plausible_futures"] = PlausibleFuturesJson(*plausible_futures);
   if (!egospace_exact.empty()) j["egospace_exact"] = egospace_exact;
   // A corpus that fitted a stereo plane and found none stores no stereo map: null says so.
   if (!egospace_stereo.empty())
@@ -161,6 +247,8 @@ nlohmann::json FrameRecord::ToJson() const {
   if (!depth_feature.empty()) j["depth_feature"] = depth_feature;
   if (!labels_egospace.empty()) j["labels_egospace"] = labels_egospace;
   if (!labels_ground.empty()) j["labels_ground"] = labels_ground;
+  if (!labels_semantic.empty()) j["labels_semantic"] = labels_semantic;
+  if (!labels_instance.empty()) j["labels_instance"] = labels_instance;
   if (label_rays) j["label_rays"] = *label_rays;
   if (!files.empty()) {
     nlohmann::json listed = nlohmann::json::object();
@@ -220,6 +308,8 @@ FrameRecord FrameRecord::FromJson(const nlohmann::json& j, const std::string& so
     r.depth_feature = read.OptionalPath("depth_feature");
     r.labels_egospace = read.OptionalPath("labels_egospace");
     r.labels_ground = read.OptionalPath("labels_ground");
+    r.labels_semantic = read.OptionalPath("labels_semantic");
+    r.labels_instance = read.OptionalPath("labels_instance");
     if (const auto* v = read.Find("label_rays")) r.label_rays = v->get<uint64_t>();
     if (const auto* v = read.Find("files")) {
       if (!v->is_object()) throw InputError(source, "'files' must be an object of {path, bytes, xxh3} entries");
@@ -235,6 +325,8 @@ FrameRecord FrameRecord::FromJson(const nlohmann::json& j, const std::string& so
     r.future_world = read.Points3(read.Need("future_world"), "future_world");
     if (const auto* v = read.Find("future_camera")) r.future_camera = read.Points3(*v, "future_camera");
     if (const auto* v = read.Find("future_ego")) r.future_ego = read.Points2(*v, "future_ego");
+    if (const auto* v = read.Find("plausible_futures"))
+      r.plausible_futures = read.PlausibleFutures(*v, r.future_world.size());
     if (const auto* v = read.Find("ground_plane_stereo_inlier_ratio")) r.ground_plane_stereo_inlier_ratio = v->get<double>();
     if (const auto* v = read.Find("ground_plane_stereo_status")) {
       r.ground_plane_stereo_status = ParseGroundPlaneStatus(v->get<std::string>());
@@ -267,7 +359,8 @@ FrameRecord FrameRecord::Parse(const std::string& line, const std::string& sourc
 
 const std::vector<RecordField>& FrameRecordFields() {
   static const std::vector<RecordField> fields = {
-      {"frame", "dataset-wide id (a corpus: unit index x 1,000,000 + frame number; also the RANSAC seed of its stereo plane)"},
+      {"frame",
+       "dataset-wide id (a corpus: unit index x 1,000,000 + frame number; also the RANSAC seed of its stereo plane)"},
       {"unit", "the walk the frame belongs to"},
       {"number", "the frame's number within its unit"},
       {"time_s", "seconds since the walk began"},
@@ -287,11 +380,15 @@ const std::vector<RecordField>& FrameRecordFields() {
       {"ground_plane_camera", "the true plane in camera coordinates: normal (up), eye_height"},
       {"ground_plane_stereo", "the plane RANSAC found on the stereo depth (null if none)"},
       {"ground_plane_stereo_inlier_ratio", "the share of sampled points on that plane"},
-      {"ground_plane_stereo_status", "the fit's status: found, doubtful (confidence below the thresholds), no_plane, no_valid_depth"},
+      {"ground_plane_stereo_status",
+       "the fit's status: found, doubtful (confidence below the thresholds), no_plane, no_valid_depth"},
       {"future_rate_hz", "the rate of the future points"},
       {"future_world", "the next 15 s of feet positions, world frame"},
       {"future_camera", "the same, camera frame"},
       {"future_ego", "the same, ego frame (x, z)"},
+      {"plausible_futures",
+       "every future the wearer could have walked from here: true_index, and per future its weight, homotopy class, "
+       "destination kind and points in world, camera and ego frames"},
       {"left", "the left image (full mode)"},
       {"right", "the right image (full mode)"},
       {"depth", "the depth image training uses (a corpus: the stereo depth)"},
@@ -302,6 +399,8 @@ const std::vector<RecordField>& FrameRecordFields() {
       {"depth_feature", "the stereo depth averaged over 32 x 32 blocks (the 2D baselines' retrieval)"},
       {"labels_egospace", "ground labels at the EgoSpace samples"},
       {"labels_ground", "ground labels on the Cartesian raster"},
+      {"labels_semantic", "the left image's part label per pixel, 8-bit PNG (full mode)"},
+      {"labels_instance", "the left image's instance id per pixel, 16-bit PNG (full mode)"},
       {"label_rays", "the Bullet rays cast for the labels"},
       {"files", "every file of the frame: path, bytes, xxh3"},
   };

@@ -59,6 +59,26 @@ struct RecordWearer {
   bool operator==(const RecordWearer&) const = default;
 };
 
+// One future the wearer could have walked from this frame (a futureloc
+// corpus: docs/dataset.md, "Plausible futures"): the same F points as the
+// true future, in the same three frames.
+struct PlausibleFuture {
+  double weight = 0.0;      // the behaviour model's probability; a set's weights sum to 1
+  int route_class = 0;      // homotopy class within the set (0: the true future's)
+  std::string destination;  // the kind of place it heads for ("true" for the true future)
+  std::vector<Eigen::Vector3d> world, camera;
+  Trajectory2d ego;
+  bool operator==(const PlausibleFuture&) const = default;
+};
+
+// Every plausible future of a frame; the true future is one of them.
+struct PlausibleFutureSet {
+  size_t true_index = 0;
+  std::vector<PlausibleFuture> futures;
+  int ClassCount() const;
+  bool operator==(const PlausibleFutureSet&) const = default;
+};
+
 struct FrameRecord {
   // Where the record was read from ("<manifest>:<line>") and the directory
   // its paths are relative to. Not part of the JSON.
@@ -93,12 +113,16 @@ struct FrameRecord {
   std::vector<Eigen::Vector3d> future_world;   // F feet positions, world frame
   std::vector<Eigen::Vector3d> future_camera;  // the same in the camera frame (empty when absent)
   Trajectory2d future_ego;                     // the same in the true ego frame (empty when absent)
+  // What else the wearer could have done over the same horizon (corpora
+  // generated with `futures_count` > 0).
+  std::optional<PlausibleFutureSet> plausible_futures;
 
   // Files, relative paths ("" when absent).
   std::string depth;  // the depth image training uses (a corpus: the stereo depth)
   std::optional<double> depth_scale;
   std::string left, right, depth_exact;
   std::string egospace_exact, egospace_stereo, labels_egospace, labels_ground;
+  std::string labels_semantic, labels_instance;  // per pixel of the left image (full mode; corpus/labels.h)
   std::string depth_feature;  // the stereo depth subsampled for the 2D baselines (predictor/depth_feature.h)
   std::optional<uint64_t> label_rays;
   std::map<std::string, TrackedFile> files;

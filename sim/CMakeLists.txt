@@ -4,6 +4,7 @@ futureloc_add_library(sim
   SOURCES
     behaviour.cc
     collision_world.cc
+    destination_choice.cc
     episode.cc
     episode_io.cc
     episode_map.cc
@@ -12,6 +13,7 @@ futureloc_add_library(sim
     module_info.cc
     motion.cc
     planner.cc
+    plausible_futures.cc
     walkable_map.cc
     walker_statistics.cc
   PUBLIC_DEPS futureloc::core futureloc::scenes nlohmann_json::nlohmann_json

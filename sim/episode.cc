@@ -11,30 +11,10 @@
 #include "core/log.h"
 #include "core/random.h"
 #include "scenes/destinations.h"
-#include "sim/map_destinations.h"
+#include "sim/destination_choice.h"
 
 namespace futureloc::sim {
 namespace {
-
-struct Destination {
-  Eigen::Vector2d point;
-  std::string kind;
-  scenes::DestinationMeaning meaning;
-};
-
-// A random walkable point, or a place derived from an external mesh's map:
-// passed by, rarely stopped at.
-scenes::DestinationMeaning PassingMeaning() { return {1.0, 0.2, 2.0, 0.5}; }
-
-// What a destination derived from the map means (sim/map_destinations.h):
-// rooms keep the passing meaning; a doorway is walked through (rarely a stop,
-// briefly), a corridor's end is where one turns or looks (a short stop more
-// often). No published figure gives these; they follow PassingMeaning.
-scenes::DestinationMeaning MapDestinationMeaning(const std::string& kind) {
-  if (kind == "doorway") return {1.0, 0.1, 1.0, 0.5};
-  if (kind == "corridor_end") return {1.0, 0.3, 3.0, 0.5};
-  return PassingMeaning();
-}
 
 enum class LegIntent { kNext, kTurnBack };
 
@@ -68,16 +48,7 @@ class Simulation {
   Simulation(const scenes::Scene& scene, const CollisionWorld& world, const WalkableMap& map,
              const EpisodeOptions& options)
       : world_(world), map_(map), options_(options), planner_(map, world) {
-    const scenes::DestinationTable& table = scenes::DestinationsOf(scene.info.family);
-    for (const scenes::PointOfInterest& poi : scene.pois) {
-      const scenes::DestinationMeaning& meaning = table[static_cast<size_t>(poi.kind)];
-      if (meaning.weight <= 0.0) continue;
-      const auto snapped = map_.Nearest({poi.position.x(), poi.position.z()}, 1.0);
-      if (snapped) destinations_.push_back({*snapped, std::string(scenes::PoiKindName(poi.kind)), meaning});
-    }
-    if (scene.pois.empty())
-      for (const MapDestination& d : MapDestinations(map_))
-        destinations_.push_back({d.point, d.kind, MapDestinationMeaning(d.kind)});
+    destinations_ = SceneDestinations(scene, map_);
   }
 
   const std::vector<Destination>& destinations() const { return destinations_; }
@@ -133,12 +104,7 @@ class Simulation {
     // the destination's ground is not blocked), so that the way there starts
     // straight ahead.
     const auto in_view = [&](const Eigen::Vector2d& p) {
-      const Eigen::Vector2d d = p - w.position;
-      if (std::abs(WrapAngle(std::atan2(d.x(), d.y()) - w.look_yaw)) > half_angle) return false;
-      const Eigen::Vector3d eye(w.position.x(), eye_height, w.position.y());
-      const Eigen::Vector3d there(p.x(), map_.GroundHeight(p) + 1.0, p.y());
-      const auto hit = world_.CastRay(eye, there);
-      return !hit || hit->fraction >= 0.98;
+      return DestinationInView(world_, map_, w.position, w.look_yaw, eye_height, half_angle, p);
     };
     const auto on_wanted_side = [&](const Eigen::Vector2d& p) {
       if (turn_back) {

@@ -26,6 +26,12 @@ std::unique_ptr<Method> MakeEgoSpace(bool optimize, bool mixed = false);
 // EgoSpace w/ opt. with a proximity term that keeps the retrieved timing
 // (EvalContext::proximity_weight).
 std::unique_ptr<Method> MakeEgoSpaceProximity();
+// EgoSpace w/ opt.'s ranking reordered by non-maximum suppression of radius
+// EvalContext::nms_radius_m (egospace_nms.cc): the diversity conjecture.
+std::unique_ptr<Method> MakeEgoSpaceNms();
+// Reorders a method's trajectories (and their optimisation changes) by
+// NonMaximumSuppressionOrder.
+void ReorderByNonMaximumSuppression(MethodOutput& output, double radius_m);
 
 // A method read from its predictions (external.cc): `spec` is NAME=FILE or
 // FILE; `points` the trajectories' length. Throws InputError naming the file

@@ -17,6 +17,7 @@ std::vector<std::unique_ptr<Method>> MakeMethods() {
   methods.push_back(MakeEgoSpace(/*optimize=*/false));
   methods.push_back(MakeEgoSpace(/*optimize=*/true));
   methods.push_back(MakeEgoSpaceProximity());  // a variant that keeps the retrieved timing
+  methods.push_back(MakeEgoSpaceNms());        // a variant that spends the first slots on distinct routes
   methods.push_back(MakeEgoSpace(/*optimize=*/true, /*mixed=*/true));  // ablation: one model for both environments
   return methods;
 }

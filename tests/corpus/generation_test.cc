@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <map>
+#include <set>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -12,11 +13,13 @@
 #include "core/camera_io.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/image_io.h"
 #include "core/npy.h"
 #include "corpus/generation_report.h"
 #include "corpus/labels.h"
 #include "corpus/layout.h"
 #include "corpus/maintenance.h"
+#include "corpus/track_export.h"
 #include "predictor/ego_frame.h"
 #include "predictor/frame_record.h"
 #include "predictor/training_set.h"
@@ -183,6 +186,154 @@ TEST(Corpus, EgocentricTrajectoriesTransformBackToTheWorldPath) {
       EXPECT_NEAR((episode.feet[step] - world).norm(), 0.0, 2e-3);  // the episode file rounds to 1e-4
     }
   }
+}
+
+// Every frame's plausible futures (issue 19): the true future is the set's
+// first, in class 0, and is the record's future; each future's ego and
+// camera points are its world points in the frame's frames; weights sum to
+// 1; and a set of one keeps only the true future. (That planned futures
+// stay on walkable ground is tests/sim/plausible_futures'.)
+TEST(Corpus, PlausibleFuturesHoldTheTrueFutureAndAgreeAcrossFrames) {
+  const fs::path& root = SmallCorpus();
+  size_t frames = 0, multi_class = 0;
+  for (const predictor::FrameRecord& r : predictor::ReadFrameRecords(root)) {
+    ASSERT_TRUE(r.plausible_futures.has_value()) << r.source;
+    const predictor::PlausibleFutureSet& set = *r.plausible_futures;
+    ASSERT_LE(set.futures.size(), 8u);
+    EXPECT_EQ(set.true_index, 0u) << "futureloc writes the true future first";
+    const predictor::PlausibleFuture& truth = set.futures.at(set.true_index);
+    EXPECT_EQ(truth.destination, "true");
+    EXPECT_EQ(truth.route_class, 0);
+    ASSERT_EQ(truth.world.size(), r.future_world.size());
+    for (size_t j = 0; j < r.future_world.size(); ++j) {
+      EXPECT_LT((truth.world[j] - r.future_world[j]).norm(), 1e-3);  // stored to the millimetre
+      EXPECT_LT((truth.ego[j] - r.future_ego[j]).norm(), 1e-3);
+    }
+    const predictor::EgoFrame ego = predictor::EgoFrame::FromGroundPlane(*r.ground_plane_camera);
+    const Rigid3 world_from_ego = r.world_from_camera * ego.camera_from_ego;
+    double total = 0.0;
+    for (const predictor::PlausibleFuture& f : set.futures) {
+      total += f.weight;
+      for (size_t j = 0; j < f.world.size(); ++j) {
+        EXPECT_LT((r.world_from_camera * f.camera[j] - f.world[j]).norm(), 3e-3);
+        const Eigen::Vector3d from_ego = world_from_ego * Eigen::Vector3d(f.ego[j].x(), 0.0, f.ego[j].y());
+        EXPECT_LT(Eigen::Vector2d(from_ego.x() - f.world[j].x(), from_ego.z() - f.world[j].z()).norm(), 3e-3);
+      }
+    }
+    EXPECT_NEAR(total, 1.0, 1e-4);
+    ++frames;
+    if (set.ClassCount() > 1) ++multi_class;
+  }
+  EXPECT_GT(frames, 0u);
+  RecordProperty("frames_with_two_or_more_classes", static_cast<int>(multi_class));
+
+  // futures_count 1: the true future alone, with all the weight; 0: no set.
+  for (const int count : {1, 0}) {
+    CorpusConfig config = SmallConfig();
+    config.scenes = {{"office", 1}};
+    config.walkers_per_scene = 1;
+    config.mode = CorpusMode::kFeatures;
+    config.futures_count = count;
+    const fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_futures_{}_{}", count, ::getpid());
+    fs::remove_all(dir);
+    Generate(config, dir);
+    IndexCorpus(dir);
+    for (const predictor::FrameRecord& r : predictor::ReadFrameRecords(dir)) {
+      if (count == 0) {
+        EXPECT_FALSE(r.plausible_futures.has_value());
+        continue;
+      }
+      ASSERT_TRUE(r.plausible_futures.has_value());
+      ASSERT_EQ(r.plausible_futures->futures.size(), 1u);
+      EXPECT_EQ(r.plausible_futures->futures[0].weight, 1.0);
+    }
+    fs::remove_all(dir);
+  }
+}
+
+// The ETH/UCY export: every person of every unit at 2.5 Hz, the episode's
+// positions to the millimetre, sorted by frame; a corpus with a unit missing
+// its episode is refused before anything is written.
+TEST(Corpus, PedestrianTracksExportInTheEthUcyFormat) {
+  const fs::path& root = SmallCorpus();
+  const fs::path out = fs::temp_directory_path() / fmt::format("futureloc_tracks_{}", ::getpid());
+  fs::remove_all(out);
+  const TrackExportReport report = ExportPedestrianTracks(root, out);
+  const CorpusConfig config = ReadCorpusDirectoryConfig(root);
+  ASSERT_EQ(report.units, CorpusUnits(config).size());
+  size_t rows = 0;
+  for (const CorpusUnit& unit : CorpusUnits(config)) {
+    const sim::Episode episode = sim::ReadEpisode(UnitDirectory(root, unit) / "episode.json");
+    uint64_t last_frame = 0;
+    std::set<int> ids;
+    for (const std::string& line : testing::Lines(testing::ReadTextFile(out / (unit.name() + ".txt")))) {
+      double frame = 0, id = 0, x = 0, y = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf\t%lf\t%lf\t%lf", &frame, &id, &x, &y), 4) << line;
+      ASSERT_GE(static_cast<uint64_t>(frame), last_frame) << "sorted by frame";
+      last_frame = static_cast<uint64_t>(frame);
+      const auto step = static_cast<size_t>(frame) / 10 * 12;
+      const Eigen::Vector3d feet =
+          id == 1 ? episode.feet.at(step) : episode.crowd.at(static_cast<size_t>(id) - 2).feet.at(step);
+      EXPECT_NEAR(x, feet.x(), 6e-4);
+      EXPECT_NEAR(y, feet.z(), 6e-4);
+      ids.insert(static_cast<int>(id));
+      ++rows;
+    }
+    EXPECT_EQ(ids.size(), 1 + episode.crowd.size());
+    EXPECT_EQ(last_frame, (episode.frame_count() - 1) / 12 * 10);
+  }
+  EXPECT_EQ(rows, report.rows);
+  const nlohmann::json legend = nlohmann::json::parse(testing::ReadTextFile(out / "tracks.json"));
+  EXPECT_EQ(legend["units"].size(), report.units);
+
+  const fs::path broken = fs::temp_directory_path() / fmt::format("futureloc_tracks_broken_{}", ::getpid());
+  fs::remove_all(broken);
+  fs::copy(root, broken, fs::copy_options::recursive);
+  const fs::path missing = UnitDirectory(broken, CorpusUnits(config).back()) / "episode.json";
+  fs::remove(missing);
+  try {
+    ExportPedestrianTracks(broken, broken / "tracks");
+    ADD_FAILURE() << "a unit without its episode was exported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(broken / "tracks"));
+  fs::remove_all(broken);
+  fs::remove_all(out);
+}
+
+// Per-pixel labels (full mode): the instance image agrees with the part
+// labels, pixel for pixel: every person pixel has a person's instance, every
+// other labelled pixel an object's, nothing is nothing; and the crowd
+// instances seen are people of the frame's episode.
+TEST(Corpus, InstanceMasksAgreeWithThePartLabels) {
+  const fs::path& root = SmallCorpus();
+  size_t person_pixels = 0;
+  for (const predictor::FrameRecord& r : predictor::ReadFrameRecords(root)) {
+    ASSERT_FALSE(r.labels_semantic.empty()) << r.source;
+    const Image<uint8_t> parts = DecodePngGray8(testing::ReadTextFile(r.Resolve(r.labels_semantic)), r.labels_semantic);
+    const Image<uint16_t> instances =
+        DecodePngGray16(testing::ReadTextFile(r.Resolve(r.labels_instance)), r.labels_instance);
+    ASSERT_EQ(parts.width(), r.intrinsics.width);
+    ASSERT_EQ(instances.width(), parts.width());
+    ASSERT_EQ(instances.height(), parts.height());
+    for (size_t i = 0; i < parts.size(); ++i) {
+      const auto part = static_cast<scenes::PartLabel>(parts.data()[i]);
+      const uint16_t instance = instances.data()[i];
+      ASSERT_LT(parts.data()[i], scenes::kNumPartLabels);
+      if (part == scenes::PartLabel::kAgent) {
+        // Crowd members are numbered from 1 (the wearer, 0, is never in view).
+        ASSERT_GT(instance, kPersonInstance16) << r.source << " pixel " << i;
+        ASSERT_LE(instance - kPersonInstance16, static_cast<int>(*r.crowd)) << r.source << " pixel " << i;
+        ++person_pixels;
+      } else if (part == scenes::PartLabel::kUnknown) {
+        ASSERT_EQ(instance, 0) << r.source << " pixel " << i;
+      } else {
+        ASSERT_LT(instance, kPersonInstance16) << r.source << " pixel " << i;
+      }
+    }
+  }
+  EXPECT_GT(person_pixels, 0u) << "no frame of the small corpus sees anyone";
 }
 
 TEST(Corpus, TrainingReadsTheCorpus) {

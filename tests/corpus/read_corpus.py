@@ -59,9 +59,29 @@ def main():
             feet = -r.ground_plane_camera["eye_height"] * n
             ego = numpy.stack([(camera - feet) @ x, (camera - feet) @ z], axis=1)
             assert numpy.abs(ego - numpy.array(r.future_ego)).max() < 1e-6
+        # The pedestrian tracks in the ETH/UCY text format, read back with pandas alone.
+        tracks = os.path.join(tmp, "tracks")
+        subprocess.run([binary, "corpus", "export", root, "--format", "ethucy", "-o", tracks], check=True,
+                       stdout=subprocess.DEVNULL)
+        legend = json.load(open(os.path.join(tracks, "tracks.json")))
+        assert legend["rate_hz"] == 2.5 and legend["frame_step"] == 10
+        for unit in legend["units"]:
+            table = pandas.read_csv(os.path.join(tracks, unit["file"]), sep="\t", header=None,
+                                    names=["frame", "id", "x", "y"])
+            episode = json.load(open(root + "episodes/" + unit["unit"] + "/episode.json"))
+            people = {1: episode["wearer"]["feet"]}
+            for person in unit["crowd"]:
+                people[person["id"]] = episode["crowd"][person["id"] - 2]["feet"]
+            assert sorted(table["id"].unique().tolist()) == sorted(people), unit
+            assert (table["frame"].diff().fillna(0) >= 0).all(), "sorted by frame"
+            for row in table.itertuples():
+                step = int(row.frame) // 10 * 12  # 2.5 Hz steps of the 30 Hz episode
+                feet = people[int(row.id)][step]
+                assert abs(row.x - feet[0]) < 1e-3 and abs(row.y - feet[2]) < 1e-3, (unit["unit"], row)
+            assert len(table) == unit["steps"] * len(people)
         codes = corpus["ground_labels"]
         assert codes["visible"] in labels_seen and codes["outside_view"] in labels_seen, labels_seen
-    print("read with numpy, OpenCV, pandas and xxhash: ok")
+    print("read with numpy, OpenCV, pandas and xxhash, and the ETH/UCY tracks with pandas: ok")
 
 
 if __name__ == "__main__":

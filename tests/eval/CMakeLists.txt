@@ -1,9 +1,12 @@
 set(EVAL_TEST_DEPS futureloc::eval futureloc_test_scenes)
 futureloc_add_test(eval metrics DEPS ${EVAL_TEST_DEPS})
+futureloc_add_test(eval multi_future DEPS futureloc::eval)
 futureloc_add_test(eval bootstrap DEPS futureloc::eval)
 futureloc_add_test(eval discovery DEPS futureloc::eval)
 futureloc_add_test(eval evaluation DEPS ${EVAL_TEST_DEPS})
 futureloc_add_test(eval methods DEPS futureloc::eval futureloc_test_training)
+futureloc_add_test(eval imported DEPS futureloc::eval)
+futureloc_add_test(eval planted_fork DEPS ${EVAL_TEST_DEPS})
 
 # The fuzzers' kept inputs, replayed through the harness code in this build too.
 set(FUZZ_DIR ${PROJECT_SOURCE_DIR}/tests/fuzz)

@@ -3,6 +3,7 @@
 #include "eval/evaluation.h"
 
 #include <cstdlib>
+#include <functional>
 #include <set>
 
 #include <fmt/format.h>
@@ -13,8 +14,10 @@
 #include "corpus/generator.h"
 #include "corpus/layout.h"
 #include "corpus/maintenance.h"
+#include "eval/multi_future.h"
 #include "eval/report.h"
 #include "eval/views.h"
+#include "predictor/ego_frame.h"
 #include "tests/test_utility/test_utility.h"
 
 namespace futureloc::eval {
@@ -433,6 +436,175 @@ TEST(Evaluation, AFeaturesOnlyCorpusRunsEveryMethodWithTheFullCorpusResult) {
   fs::remove_all(features);
 }
 
+// A copy of the tiny corpus (the caller removes it) with every record passed
+// through `change` first.
+fs::path TinyCorpusCopy(const std::string& name, const std::function<void(predictor::FrameRecord&)>& change) {
+  const fs::path copy = fs::temp_directory_path() / fmt::format("futureloc_evaluation_test_{}_{}", ::getpid(), name);
+  fs::remove_all(copy);
+  fs::copy(TinyCorpus(), copy, fs::copy_options::recursive);
+  std::string manifest;
+  for (const std::string& line : testing::Lines(testing::ReadTextFile(copy / "manifest.jsonl"))) {
+    predictor::FrameRecord r = predictor::FrameRecord::Parse(line, "test", copy);
+    change(r);
+    manifest += r.ToJson().dump() + "\n";
+  }
+  testing::WriteTextFile(copy / "manifest.jsonl", manifest);
+  return copy;
+}
+
+// Sets of plausible futures whose answers are known: the true future
+// (weight 0.6, class 0) and its mirror image across the gaze (0.4, class 1),
+// in all three frames.
+void SetTrueAndMirroredFutures(predictor::FrameRecord& r) {
+  const predictor::EgoFrame frame = predictor::EgoFrame::FromGroundPlane(*r.ground_plane_camera);
+  predictor::PlausibleFuture truth{0.6, 0, "true", r.future_world, r.future_camera, r.future_ego}, mirror;
+  mirror.weight = 0.4;
+  mirror.route_class = 1;
+  mirror.destination = "shop";
+  for (const Eigen::Vector2d& p : r.future_ego) {
+    mirror.ego.emplace_back(-p.x(), p.y());
+    mirror.camera.push_back(frame.CameraFromGround(-p.x(), p.y()));
+    mirror.world.push_back(r.world_from_camera * mirror.camera.back());
+  }
+  r.plausible_futures = predictor::PlausibleFutureSet{0, {truth, mirror}};
+}
+
+// Predictions of every test frame's plausible futures (JSON Lines for
+// --extra-method), the true future first; `all`: the mirror image too.
+std::string FuturesFile(const fs::path& corpus, bool all) {
+  std::string lines;
+  for (const EvalFrame& f : ReadEvalFrames(corpus)) {
+    if (static_cast<int>(f.truth.size()) < predictor::TrajectoryOptions().Points()) continue;
+    nlohmann::json trajectories = nlohmann::json::array();
+    for (size_t j = 0; j < (all ? f.record.plausible_futures->futures.size() : 1); ++j) {
+      nlohmann::json points = nlohmann::json::array();
+      for (const Eigen::Vector2d& p : f.record.plausible_futures->futures[j].ego) points.push_back({p.x(), p.y()});
+      trajectories.push_back(points);
+    }
+    lines += nlohmann::json({{"frame", f.record.frame}, {"trajectories", trajectories}}).dump() + "\n";
+  }
+  return lines;
+}
+
+bool HasKeyStartingWith(const nlohmann::json& metrics, const std::string& prefix) {
+  for (const auto& [key, value] : metrics.items())
+    if (key.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+// Without sets nothing multi-future is reported (and the report says why);
+// with them every method's coverage, the best possible precision and the
+// sets' ambiguity are, and precision against the true future is unchanged.
+TEST(Evaluation, TheMultiFutureSectionIsAbsentWithoutSetsAndPresentWithThem) {
+  const fs::path dir = testing::ScratchDir();
+  const fs::path corpus = TinyCorpusCopy("mirrored_futures", SetTrueAndMirroredFutures);
+  // As a corpus generated before the sets (or with futures_count 0).
+  const fs::path no_sets = TinyCorpusCopy("no_futures", [](predictor::FrameRecord& r) { r.plausible_futures.reset(); });
+  testing::WriteTextFile(dir / "true_only.jsonl", FuturesFile(corpus, false));
+  testing::WriteTextFile(dir / "every_future.jsonl", FuturesFile(corpus, true));
+  EvaluationOptions options = QuickOptions();
+  options.extra_methods = {"true_only=" + (dir / "true_only.jsonl").string(),
+                           "every_future=" + (dir / "every_future.jsonl").string()};
+
+  const EvaluationResult without = Evaluate(no_sets, options);
+  EXPECT_EQ(without.test_frames_with_futures, 0u);
+  EXPECT_TRUE(without.future_sets.empty());
+  ASSERT_TRUE(without.notes.count("multi_future"));
+  for (const auto& [method, groups] : without.methods)
+    EXPECT_TRUE(groups.at("all").coverage_cells[0].empty()) << method;
+  const nlohmann::json without_metrics = KeyMetrics(without);
+  for (const char* prefix : {"coverage/", "best_possible_precision/", "futures/", "frames/test_with_futures"})
+    EXPECT_FALSE(HasKeyStartingWith(without_metrics, prefix)) << prefix;
+  WriteReport(without, options, no_sets, dir / "without");
+  const std::string without_md = testing::ReadTextFile(dir / "without" / "report.md");
+  EXPECT_EQ(without_md.find("Multi-future ground truth"), std::string::npos);
+  EXPECT_NE(without_md.find("no test frame carries a set of plausible futures"), std::string::npos);
+
+  const EvaluationResult with = Evaluate(corpus, options);
+  ASSERT_EQ(with.test_frames_with_futures, with.test_frames);
+  ASSERT_TRUE(with.future_sets.count("all"));
+  const FutureSetScores& sets = with.future_sets.at("all");
+  EXPECT_EQ(sets.frames, with.test_frames);
+  EXPECT_DOUBLE_EQ(sets.multi_class_share.value, 1.0);  // every set has two classes
+  EXPECT_DOUBLE_EQ(sets.mean_futures.value, 2.0);
+  EXPECT_DOUBLE_EQ(sets.mean_classes.value, 2.0);
+  const size_t k1 = ColumnOfK(1), k5 = ColumnOfK(5);
+  // The share of the mirror images each window puts within epsilon of the
+  // truth, counted from the records: what predicting the truth alone covers of it.
+  std::array<double, 3> mirror_near{};
+  const std::set<std::string> test_scenes(with.split.test.begin(), with.split.test.end());
+  for (const EvalFrame& f : ReadEvalFrames(corpus)) {
+    if (!test_scenes.count(f.scene) || static_cast<int>(f.truth.size()) < predictor::TrajectoryOptions().Points())
+      continue;
+    for (int w = 0; w < 3; ++w)
+      mirror_near[w] += MaxDistanceInWindow(f.record.plausible_futures->futures[1].ego, f.truth, PaperWindows()[w],
+                                            2.0) < options.epsilon_m;
+  }
+  const MethodScores& true_only = with.methods.at("true_only").at("all");
+  const MethodScores& every = with.methods.at("every_future").at("all");
+  for (int w = 0; w < 3; ++w) {
+    EXPECT_DOUBLE_EQ(true_only.precision[w][0], 1.0);
+    EXPECT_NEAR(true_only.coverage_cells[w][k1].value,
+                0.6 + 0.4 * mirror_near[w] / static_cast<double>(with.test_frames), 1e-3)
+        << w;  // weights stored to 1e-4
+    EXPECT_DOUBLE_EQ(every.coverage_cells[w][k5].value, 1.0) << w;
+    // No method covers more than the best possible; two picks cover every pair.
+    EXPECT_GE(sets.best_possible[w][0].value + 1e-9, true_only.coverage_cells[w][k1].value);
+    EXPECT_DOUBLE_EQ(sets.best_possible[w][1].value, 1.0);
+    for (const std::string& method : with.method_order) {
+      const std::vector<Interval>& coverage = with.methods.at(method).at("all").coverage_cells[w];
+      ASSERT_EQ(coverage.size(), ReportedColumns().size()) << method;
+      EXPECT_LE(coverage[k1].value, sets.best_possible[w][0].value + 1e-9) << method;
+    }
+  }
+  // The sets change no precision against the true future.
+  nlohmann::json with_metrics = KeyMetrics(with);
+  for (const auto& [key, value] : without_metrics.items())
+    if (key.rfind("precision/", 0) == 0) EXPECT_EQ(with_metrics.at(key), value) << key;
+  for (const char* key : {"coverage/egospace_optimized/all/0-5/k1", "coverage/every_future/indoor/10-15/k100",
+                          "best_possible_precision/all/5-10/k1", "best_possible_precision/outdoor/0-5/k100",
+                          "futures/all/share_multi_class", "futures/all/mean_futures", "futures/all/mean_classes",
+                          "frames/test_with_futures"})
+    EXPECT_TRUE(with_metrics.contains(key)) << key;
+  WriteReport(with, options, corpus, dir / "with");
+  const std::string with_md = testing::ReadTextFile(dir / "with" / "report.md");
+  for (const char* text :
+       {"Multi-future ground truth", "Coverage, pooled", "Best possible precision", "share with 2+ classes"})
+    EXPECT_NE(with_md.find(text), std::string::npos) << text;
+  fs::remove_all(corpus);
+  fs::remove_all(no_sets);
+}
+
+// The diversity row reorders EgoSpace w/ opt.'s ranking and drops nothing:
+// at the largest k its precision is EgoSpace w/ opt.'s in every window and
+// group. The tiny corpus has no validation scenes: the radius is the
+// default, and the report says it is not a choice.
+TEST(Evaluation, TheNmsRowKeepsPrecisionAtTheLargestKAndSaysWhereItsRadiusCameFrom) {
+  EvaluationOptions options = QuickOptions();
+  const EvaluationResult result = Evaluate(TinyCorpus(), options);
+  ASSERT_TRUE(result.methods.count("egospace_nms"));
+  for (const std::string& group : kGroups)
+    for (int w = 0; w < 3; ++w)
+      EXPECT_EQ(result.methods.at("egospace_nms").at(group).precision[w].back(),
+                result.methods.at("egospace_optimized").at(group).precision[w].back())
+          << group << " " << w;
+  EXPECT_TRUE(result.split.validation.empty());
+  EXPECT_TRUE(result.nms_validation.empty());
+  EXPECT_DOUBLE_EQ(result.nms_radius_m, 1.5);
+  ASSERT_TRUE(result.notes.count("validation"));
+  EXPECT_NE(result.notes.at("validation").find("NMS radius"), std::string::npos);
+  EXPECT_EQ(result.nms_comparisons.size(), 6u);  // k = 5, 10 in three windows (k = 1 is unchanged by construction)
+  for (int w = 0; w < 3; ++w)
+    EXPECT_EQ(result.methods.at("egospace_nms").at("all").precision[w][0],
+              result.methods.at("egospace_optimized").at("all").precision[w][0]);
+  EXPECT_FALSE(result.optimisation_changes.count("egospace_nms"));  // EgoSpace w/ opt.'s trajectories, examined once
+  const fs::path out = testing::ScratchDir() / "nms";
+  WriteReport(result, options, TinyCorpus(), out);
+  const std::string md = testing::ReadTextFile(out / "report.md");
+  EXPECT_NE(md.find("Diversity: EgoSpace w/ opt. + NMS"), std::string::npos);
+  EXPECT_NE(md.find("No validation scenes: r is the default"), std::string::npos);
+}
+
 // The grid sweep: every candidate scored on validation scenes only, the
 // default first and kept unless another is distinguishably better; a
 // features-only corpus (no depth images) says why it cannot sweep.
@@ -474,6 +646,21 @@ TEST(Evaluation, TheGridSweepScoresEveryCandidateOnValidationScenes) {
     validation_frames +=
         validation.count(f.scene) && static_cast<int>(f.truth.size()) >= predictor::TrajectoryOptions().Points();
   EXPECT_EQ(result.validation_frames, validation_frames);
+  // The NMS radius: every candidate scored on the same validation frames, the
+  // best mean chosen (ties to the smaller), 0 (no suppression) among them.
+  ASSERT_EQ(result.nms_validation.size(), 8u);
+  EXPECT_EQ(result.nms_validation.front().value, 0.0);
+  const ValidationRow* best = &result.nms_validation.front();
+  for (const ValidationRow& row : result.nms_validation) {
+    for (int w = 0; w < 3; ++w) {
+      EXPECT_GE(row.precision[w], 0.0);
+      EXPECT_LE(row.precision[w], 1.0);
+    }
+    EXPECT_NEAR(row.score_interval.value, row.Score(), 1e-12);
+    if (row.Score() > best->Score() + 1e-12) best = &row;
+  }
+  EXPECT_EQ(best->value, result.nms_radius_m) << "not the best-scoring radius";
+  EXPECT_FALSE(result.notes.count("validation"));
   fs::remove_all(corpus);
 
   const fs::path features = MakeTinyCorpus(CorpusMode::kFeatures);

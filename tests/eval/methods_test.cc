@@ -8,6 +8,7 @@
 #include "core/image_io.h"
 #include "eval/methods/depth_retrieval.h"
 #include "eval/methods/methods.h"
+#include "eval/multi_future.h"
 #include "predictor/ego_frame.h"
 #include "tests/test_utility/box_world.h"
 #include "tests/test_utility/test_utility.h"
@@ -96,11 +97,14 @@ struct Fixture {
 };
 
 TEST(Methods, TheRegistryListsThePapersFiveInTableOrderThenTheAblation) {
-  EXPECT_EQ(MethodNames(), (std::vector<std::string>{"going_straight", "pure_2d", "2d_ground_plane", "egospace",
-                                                     "egospace_optimized", "egospace_proximity", "egospace_optimized_mixed"}));
+  EXPECT_EQ(MethodNames(),
+            (std::vector<std::string>{"going_straight", "pure_2d", "2d_ground_plane", "egospace", "egospace_optimized",
+                                      "egospace_proximity", "egospace_nms", "egospace_optimized_mixed"}));
   EXPECT_EQ(MethodTitle("egospace_optimized"), "EgoSpace w/ opt.");
+  EXPECT_EQ(MethodTitle("egospace_nms"), "EgoSpace w/ opt. + NMS");
   for (const auto& method : MakeMethods()) {
-    EXPECT_EQ(method->Ablation(), method->name() == "egospace_optimized_mixed" || method->name() == "egospace_proximity");
+    EXPECT_EQ(method->Ablation(), method->name() == "egospace_optimized_mixed" ||
+                                      method->name() == "egospace_proximity" || method->name() == "egospace_nms");
     EXPECT_EQ(method->PerDepthSource(), method->name().rfind("egospace", 0) == 0 && !method->Ablation());
   }
 }
@@ -208,6 +212,47 @@ TEST(Methods, EgoSpaceRetrievesTheNearestMapsTrajectoryAndOptimisesIt) {
     EXPECT_LT(c.max_displacement_m, 1e-4f);
   view.ok = false;
   EXPECT_FALSE(optimized->Predict(fx.context, 0, "exact", false).output.predicted);
+}
+
+// The diversity row is EgoSpace w/ opt.'s ranking, reordered: the same
+// trajectories, the same list length, and with radius 0 the same order; its
+// answer derived from EgoSpace w/ opt.'s output is its own answer.
+TEST(Methods, EgoSpaceNmsReordersTheOptimisedRankingWithoutChangingIt) {
+  Fixture fx;
+  fx.frames.push_back(MakeFrame(fx.corpus, "t", testing::CameraPose({0, 1.6, 0}, 0.0, 0.1, 0.0), Straight(1.0), 5));
+  fx.Finish(0);
+  fx.context.k_max = 20;
+  const predictor::TrainingSample& seven = fx.samples[7];
+  fx.views[0].map = predictor::EgoSpaceMap(predictor::EgoSpaceOptions(), seven.egospace);
+  fx.views[0].frame.pitch = seven.pitch;
+  fx.frames[0].true_frame = fx.views[0].frame;
+  const auto optimized = MakeEgoSpace(true), nms = MakeEgoSpaceNms();
+  ASSERT_EQ(nms->DerivedFrom(), optimized->name());
+  const MethodOutput ranked = optimized->Predict(fx.context, 0, "exact", false).output;
+  ASSERT_GE(ranked.paths.size(), 5u);
+  const auto same = [](const Trajectory2d& a, const Trajectory2d& b) { return MaxGap(a, b) == 0.0; };
+  fx.context.nms_radius_m = 0.0;
+  const MethodOutput unchanged = nms->Predict(fx.context, 0, "exact", false).output;
+  ASSERT_EQ(unchanged.paths.size(), ranked.paths.size());
+  for (size_t i = 0; i < ranked.paths.size(); ++i) EXPECT_TRUE(same(unchanged.paths[i], ranked.paths[i])) << i;
+  EXPECT_TRUE(unchanged.changes.empty());  // EgoSpace w/ opt.'s changes, examined once
+  EXPECT_EQ(unchanged.pool, ranked.pool);
+  // A radius that defers some: a permutation of the ranking, the first kept.
+  fx.context.nms_radius_m = 3.0;
+  const MethodOutput diverse = nms->Predict(fx.context, 0, "exact", false).output;
+  ASSERT_EQ(diverse.paths.size(), ranked.paths.size());
+  std::vector<bool> used(ranked.paths.size(), false);
+  for (const Trajectory2d& path : diverse.paths) {
+    size_t match = 0;
+    while (match < ranked.paths.size() && (used[match] || !same(path, ranked.paths[match]))) ++match;
+    ASSERT_LT(match, ranked.paths.size()) << "a trajectory not in the ranking";
+    used[match] = true;
+  }
+  EXPECT_TRUE(same(diverse.paths.front(), ranked.paths.front()));
+  const std::vector<size_t> order = NonMaximumSuppressionOrder(ranked.paths, fx.context.nms_radius_m);
+  EXPECT_FALSE(std::is_sorted(order.begin(), order.end())) << "the case defers nothing: it tests no reordering";
+  const MethodOutput derived = nms->Derive(fx.context, ranked);
+  for (size_t i = 0; i < ranked.paths.size(); ++i) EXPECT_TRUE(same(derived.paths[i], diverse.paths[i])) << i;
 }
 
 }  // namespace

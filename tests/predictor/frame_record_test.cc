@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include <functional>
+
 #include <gtest/gtest.h>
 
 #include "core/camera_io.h"
@@ -45,6 +47,23 @@ FrameRecord CorpusLikeRecord() {
     r.future_camera.emplace_back(0.0, 1.6, 0.5 * i);
     r.future_ego.emplace_back(0.0, 0.5 * i);
   }
+  // Two plausible futures, to the millimetre as they are stored: the true
+  // one and one veering left.
+  PlausibleFutureSet set;
+  set.true_index = 0;
+  for (int k = 0; k < 2; ++k) {
+    PlausibleFuture f;
+    f.weight = k == 0 ? 0.625 : 0.375;
+    f.route_class = k;
+    f.destination = k == 0 ? "true" : "shelf";
+    for (int i = 1; i <= 30; ++i) {
+      f.world.emplace_back(1.0 + 0.125 * k * i, 0.0, -2.0 + 0.5 * i);
+      f.camera.emplace_back(-0.125 * k * i, 1.6, 0.5 * i);
+      f.ego.emplace_back(0.125 * k * i, 0.5 * i);
+    }
+    set.futures.push_back(f);
+  }
+  r.plausible_futures = set;
   r.depth = "episodes/u/000007_depth_stereo_mm.png";
   r.depth_scale = 0.001;
   r.left = "episodes/u/000007_left.png";
@@ -157,6 +176,39 @@ TEST(FrameRecord, RefusesANonUnitNormalAndOtherBadNumbers) {
   EXPECT_NE(ErrorOf(j).find("'future_world'"), std::string::npos) << ErrorOf(j);
   EXPECT_NE(ErrorOf(nlohmann::json::array()).find("not a JSON object"), std::string::npos);
   EXPECT_THROW(FrameRecord::Parse("{\"frame\": 1", "m.jsonl:1", "/"), InputError);
+}
+
+TEST(FrameRecord, RefusesPlausibleFuturesThatContradictThemselves) {
+  const auto refused = [](const std::function<void(nlohmann::json&)>& spoil, const std::string& expected) {
+    nlohmann::json j = CorpusLikeRecord().ToJson();
+    spoil(j["plausible_futures"]);
+    try {
+      FrameRecord::FromJson(j, "m.jsonl:4", "/data");
+      ADD_FAILURE() << "accepted: " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("m.jsonl:4"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  refused([](nlohmann::json& p) { p["futures"][1]["weight"] = 0.5; }, "sum to");
+  refused([](nlohmann::json& p) { p["futures"][1]["weight"] = -0.375; }, "outside [0, 1]");
+  refused([](nlohmann::json& p) { p["true_index"] = 2; }, "true_index 2");
+  refused([](nlohmann::json& p) { p["futures"][1]["ego"].erase(0); }, "30 points");
+  refused([](nlohmann::json& p) { p["futures"][1]["class"] = 7; }, "class 7");
+  refused([](nlohmann::json& p) { p["futures"][0]["world"][3][0] = nullptr; }, "wrong type");
+  refused([](nlohmann::json& p) { p["futures"] = nlohmann::json::array(); }, "1 to 64");
+  refused([](nlohmann::json& p) { p = 3; }, "true_index");
+  refused([](nlohmann::json& p) { p["futures"][1]["class"] = 0.9; }, "not an integer");
+  refused([](nlohmann::json& p) { p["futures"][1]["class"] = 4294967296.0; }, "not an integer");
+  refused([](nlohmann::json& p) { p["true_index"] = 1; }, "true future's class must be 0");
+  refused(
+      [](nlohmann::json& p) {
+        p["futures"].push_back(p["futures"][1]);
+        p["futures"][2]["class"] = 2;
+        p["futures"][1]["class"] = 0;
+        p["futures"][2]["weight"] = 0.0;
+      },
+      "skip a number");
 }
 
 TEST(FrameRecord, TheReaderStreamsEveryManifestAndNamesTheBadLine) {

@@ -112,3 +112,16 @@ def test_the_dataset_docs_snippets_run_on_every_frame(tiny, null_stereo_corpus):
             namespace = {}
             exec(compile(code, "docs/dataset.md", "exec"), namespace)
             assert namespace["count"] == len(records(root))
+
+
+def test_plausible_futures_read_as_arrays_with_the_true_future_among_them(tiny):
+    for frame in Corpus(tiny):
+        futures = frame.plausible_futures
+        assert futures is not None, frame.key
+        n = len(futures["weight"])
+        assert futures["ego"].shape == (n, 30, 2) and futures["world"].shape == (n, 30, 3)
+        assert futures["camera"].shape == (n, 30, 3) and futures["route_class"].shape == (n,)
+        assert abs(futures["weight"].sum() - 1.0) < 1e-4
+        assert futures["destination"][futures["true_index"]] == "true"
+        numpy.testing.assert_allclose(futures["ego"][futures["true_index"]], frame.future_ego, atol=1e-3)
+        numpy.testing.assert_allclose(futures["world"][futures["true_index"]], frame.future_world, atol=1e-3)

@@ -23,8 +23,8 @@ def documented_table():
     return table
 
 
-def shape_of(text, height, width):
-    text = text.replace("H", str(height)).replace("W", str(width))
+def shape_of(text, height, width, futures=0):
+    text = text.replace("H", str(height)).replace("W", str(width)).replace("K", str(futures))
     return tuple(int(v) for v in re.findall(r"\d+", text))
 
 
@@ -36,7 +36,7 @@ def test_samples_have_the_documented_dtypes_and_shapes(tiny):
     assert set(sample) == set(table), "the table and the sample name the same keys"
     for key, (dtype, shape) in table.items():
         assert str(sample[key].dtype) == f"torch.{dtype}", key
-        assert tuple(sample[key].shape) == shape_of(shape, height, width), key
+        assert tuple(sample[key].shape) == shape_of(shape, height, width, info["config"]["futures_count"]), key
 
 
 def test_a_dataloader_with_two_workers_yields_every_frame_once_with_its_values(tiny):
@@ -68,3 +68,20 @@ def test_fields_choose_what_is_read_and_unknown_ones_are_refused(tiny):
     assert set(sample) == {"egospace_stereo", "future_ego", "has_stereo_plane", "index"}
     with pytest.raises(ValueError, match="fields: unknown depth_stereo"):
         FutureDataset(tiny, fields=("depth_stereo",))
+
+
+def test_plausible_futures_batch_padded_to_the_corpus_count(tiny):
+    dataset = FutureDataset(tiny, fields=("future_ego", "plausible_ego", "plausible_weight", "plausible_class"))
+    count = json.loads((tiny / "corpus.json").read_text())["config"]["futures_count"]
+    corpus = Corpus(tiny)
+    batch = next(iter(torch.utils.data.DataLoader(dataset, batch_size=len(dataset))))
+    assert tuple(batch["plausible_ego"].shape) == (len(dataset), count, 30, 2)
+    torch.testing.assert_close(batch["plausible_weight"].sum(dim=1), torch.ones(len(dataset)), atol=1e-4, rtol=0)
+    for i, frame in enumerate(corpus):
+        futures = frame.plausible_futures
+        n = len(futures["weight"])
+        assert (batch["plausible_class"][i, n:] == -1).all() and (batch["plausible_weight"][i, n:] == 0).all()
+        assert (batch["plausible_class"][i, :n] >= 0).all()
+        # The true future's row is the frame's future, to the millimetre it is stored at.
+        true_row = batch["plausible_ego"][i, futures["true_index"]]
+        torch.testing.assert_close(true_row, batch["future_ego"][i], atol=1e-3, rtol=0)

@@ -17,6 +17,8 @@ def assert_same_sample(a: dict, b: dict, key: str):
     for name, value in a.items():
         if isinstance(value, numpy.ndarray):
             assert value.dtype == b[name].dtype and numpy.array_equal(value, b[name]), f"{key} {name}"
+        elif isinstance(value, dict) and name != "record":  # the plausible futures: arrays by name
+            assert_same_sample(value, b[name], f"{key} {name}")
         else:
             assert value == b[name], f"{key} {name}"
 

@@ -20,4 +20,21 @@ uint32_t AddBoxObject(scenes::SceneBuilder& builder, scenes::PartLabel label, co
   return object.instance_id();
 }
 
+scenes::Scene ForkScene() {
+  auto builder = FlatGroundBuilder(10.0f, scenes::Environment::kIndoor);
+  const auto wall = [&](float x0, float z0, float x1, float z1) {
+    AddBoxObject(builder, scenes::PartLabel::kWall, {(x0 + x1) / 2, 0, (z0 + z1) / 2}, {x1 - x0, 2.5f, z1 - z0});
+  };
+  wall(-10, -10, 10, -9.8f);     // south
+  wall(-10, 9.8f, 10, 10);       // north
+  wall(-1.7f, -9.8f, -1.5f, 0);  // the corridor's sides
+  wall(1.5f, -9.8f, 1.7f, 0);
+  wall(-4.2f, -0.2f, -1.5f, 0);  // the shoulders
+  wall(1.5f, -0.2f, 4.2f, 0);
+  wall(-4.2f, 0, -4.0f, 9.8f);  // the channels' outer sides
+  wall(4.0f, 0, 4.2f, 9.8f);
+  wall(-1.0f, 1.0f, 1.0f, 9.8f);  // the block between them
+  return std::move(builder).Finish();
+}
+
 }  // namespace futureloc::testing

@@ -102,6 +102,26 @@ class Frame:
         return numpy.asarray(self.record["future_world"], dtype=numpy.float64).reshape(-1, 3)
 
     @property
+    def plausible_futures(self) -> Optional[dict]:
+        """Every future the wearer could have walked from this frame (docs/dataset.md, "Plausible futures"),
+        or None for a corpus generated without them: "ego" (N, 30, 2), "camera" and "world" (N, 30, 3)
+        float64, "weight" (N,) summing to 1, "route_class" (N,) int64 homotopy classes (0: the true future's),
+        "destination" (N kinds), and "true_index", the true future's row."""
+        value = self.record.get("plausible_futures")
+        if value is None:
+            return None
+        futures = value["futures"]
+        return {
+            "ego": numpy.asarray([f["ego"] for f in futures], dtype=numpy.float64).reshape(len(futures), -1, 2),
+            "camera": numpy.asarray([f["camera"] for f in futures], dtype=numpy.float64).reshape(len(futures), -1, 3),
+            "world": numpy.asarray([f["world"] for f in futures], dtype=numpy.float64).reshape(len(futures), -1, 3),
+            "weight": numpy.asarray([f["weight"] for f in futures], dtype=numpy.float64),
+            "route_class": numpy.asarray([f["class"] for f in futures], dtype=numpy.int64),
+            "destination": [f["destination"] for f in futures],
+            "true_index": int(value["true_index"]),
+        }
+
+    @property
     def gaze_pitch_deg(self) -> float:
         return float(self.record["gaze_pitch_deg"])
 
@@ -185,7 +205,8 @@ class Frame:
             "labels_egospace": self.labels_egospace, "labels_ground": self.labels_ground,
             "future_ego": self.future_ego, "future_camera": self.future_camera, "future_world": self.future_world,
             "K": self.K, "world_from_camera": self.world_from_camera, "gaze_pitch_deg": self.gaze_pitch_deg,
-            "has_stereo_plane": self.has_stereo_plane, "record": self.record,
+            "has_stereo_plane": self.has_stereo_plane, "plausible_futures": self.plausible_futures,
+            "record": self.record,
         }
 
 

@@ -24,9 +24,13 @@ without the batch axis):
 | K | float32 | (3, 3) | left camera intrinsics |
 | world_from_camera | float32 | (4, 4) | the left camera's pose |
 | gaze_pitch_deg | float32 | () | true head pitch, > 0 looks down |
+| plausible_ego | float32 | (K, 30, 2) | the frame's plausible futures in the ego frame, K = the corpus's futures_count, zero rows as padding |
+| plausible_weight | float32 | (K,) | their weights, summing to 1; 0 for padding |
+| plausible_class | int64 | (K,) | their homotopy classes (0: the true future's); -1 for padding |
 | index | int64 | () | the sample's index in the dataset |
 
-In features mode (no images) left, right, depth and depth_exact are left out.
+In features mode (no images) left, right, depth and depth_exact are left out; in a corpus generated
+without plausible futures (futures_count 0, or before they existed), the three plausible_ fields are.
 `fields=` keeps only the keys named (and has_stereo_plane, index), which reads
 fewer files: fields=("egospace_stereo", "future_ego") reads two small files a frame.
 """
@@ -41,8 +45,9 @@ from torch.utils.data import Dataset
 from .corpus import Corpus
 
 IMAGE_FIELDS = ("left", "right", "depth", "depth_exact")
+PLAUSIBLE_FIELDS = ("plausible_ego", "plausible_weight", "plausible_class")
 ALL_FIELDS = IMAGE_FIELDS + ("egospace_exact", "egospace_stereo", "labels_egospace", "labels_ground", "future_ego",
-                             "future_camera", "K", "world_from_camera", "gaze_pitch_deg")
+                             "future_camera", "K", "world_from_camera", "gaze_pitch_deg") + PLAUSIBLE_FIELDS
 NO_INFORMATION_M = 2.0  # phi_max: what an EgoSpace sample holds where nothing is known
 
 
@@ -52,14 +57,20 @@ class FutureDataset(Dataset):
     def __init__(self, corpus, split: Optional[str] = None, split_file=None, fields: Optional[Sequence[str]] = None,
                  transform=None):
         self.corpus = corpus if isinstance(corpus, Corpus) else Corpus(corpus, split=split, split_file=split_file)
-        has_images = self.corpus.info.get("config", {}).get("mode", "full") == "full"
+        config = self.corpus.info.get("config", {})
+        has_images = config.get("mode", "full") == "full"
+        # Padded to the corpus's count, so that samples batch.
+        self.futures_count = int(config.get("futures_count", 0))
         wanted = tuple(fields) if fields is not None else ALL_FIELDS
         unknown = [f for f in wanted if f not in ALL_FIELDS]
         if unknown:
             raise ValueError(f"fields: unknown {', '.join(unknown)} (known: {', '.join(ALL_FIELDS)})")
         if not has_images and fields is not None and any(f in IMAGE_FIELDS for f in wanted):
             raise ValueError(f"fields: {self.corpus.root} is a features-mode corpus; it has no images")
-        self.fields = tuple(f for f in wanted if has_images or f not in IMAGE_FIELDS)
+        if self.futures_count == 0 and fields is not None and any(f in PLAUSIBLE_FIELDS for f in wanted):
+            raise ValueError(f"fields: {self.corpus.root} was generated without plausible futures (futures_count 0)")
+        self.fields = tuple(f for f in wanted if (has_images or f not in IMAGE_FIELDS) and
+                            (self.futures_count > 0 or f not in PLAUSIBLE_FIELDS))
         self.transform = transform
 
     def __len__(self) -> int:
@@ -68,6 +79,7 @@ class FutureDataset(Dataset):
     def __getitem__(self, index: int) -> dict:
         frame = self.corpus[index]
         sample = {"has_stereo_plane": torch.tensor(frame.has_stereo_plane), "index": torch.tensor(index)}
+        futures = frame.plausible_futures if any(f in PLAUSIBLE_FIELDS for f in self.fields) else None
         for name in self.fields:
             if name in ("left", "right"):
                 image = getattr(frame, name)
@@ -79,6 +91,8 @@ class FutureDataset(Dataset):
                 if phi is None:
                     phi = numpy.full_like(frame.egospace_exact, NO_INFORMATION_M)
                 sample[name] = torch.from_numpy(phi)
+            elif name in PLAUSIBLE_FIELDS:
+                sample[name] = self._plausible(frame.key, futures, len(frame.record["future_ego"]), name)
             elif name == "gaze_pitch_deg":
                 sample[name] = torch.tensor(frame.gaze_pitch_deg, dtype=torch.float32)
             else:
@@ -87,3 +101,22 @@ class FutureDataset(Dataset):
                     value = value.astype(numpy.float32)
                 sample[name] = torch.from_numpy(numpy.ascontiguousarray(value))
         return self.transform(sample) if self.transform is not None else sample
+
+    def _plausible(self, key: str, futures: Optional[dict], points: int, name: str) -> torch.Tensor:
+        count = 0 if futures is None else len(futures["weight"])
+        if count > self.futures_count:
+            raise ValueError(f"{key}: {count} plausible futures, more than the corpus's futures_count "
+                             f"{self.futures_count}")
+        if name == "plausible_ego":
+            value = numpy.zeros((self.futures_count, points, 2), dtype=numpy.float32)
+            if count:
+                value[:count] = futures["ego"]
+        elif name == "plausible_weight":
+            value = numpy.zeros(self.futures_count, dtype=numpy.float32)
+            if count:
+                value[:count] = futures["weight"]
+        else:
+            value = numpy.full(self.futures_count, -1, dtype=numpy.int64)
+            if count:
+                value[:count] = futures["route_class"]
+        return torch.from_numpy(value)

@@ -1,0 +1,50 @@
+#include "sim/destination_choice.h"
+
+#include <cmath>
+
+#include "core/geometry.h"
+#include "sim/map_destinations.h"
+
+namespace futureloc::sim {
+namespace {
+
+// What a destination derived from the map means (sim/map_destinations.h):
+// rooms keep the passing meaning; a doorway is walked through (rarely a stop,
+// briefly), a corridor's end is where one turns or looks (a short stop more
+// often). No published figure gives these; they follow PassingMeaning.
+scenes::DestinationMeaning MapDestinationMeaning(const std::string& kind) {
+  if (kind == "doorway") return {1.0, 0.1, 1.0, 0.5};
+  if (kind == "corridor_end") return {1.0, 0.3, 3.0, 0.5};
+  return PassingMeaning();
+}
+
+}  // namespace
+
+scenes::DestinationMeaning PassingMeaning() { return {1.0, 0.2, 2.0, 0.5}; }
+
+std::vector<Destination> SceneDestinations(const scenes::Scene& scene, const WalkableMap& map) {
+  std::vector<Destination> destinations;
+  const scenes::DestinationTable& table = scenes::DestinationsOf(scene.info.family);
+  for (const scenes::PointOfInterest& poi : scene.pois) {
+    const scenes::DestinationMeaning& meaning = table[static_cast<size_t>(poi.kind)];
+    if (meaning.weight <= 0.0) continue;
+    const auto snapped = map.Nearest({poi.position.x(), poi.position.z()}, 1.0);
+    if (snapped) destinations.push_back({*snapped, std::string(scenes::PoiKindName(poi.kind)), meaning});
+  }
+  if (scene.pois.empty())
+    for (const MapDestination& d : MapDestinations(map))
+      destinations.push_back({d.point, d.kind, MapDestinationMeaning(d.kind)});
+  return destinations;
+}
+
+bool DestinationInView(const CollisionWorld& world, const WalkableMap& map, const Eigen::Vector2d& position,
+                       double look_yaw, double eye_height, double half_angle, const Eigen::Vector2d& point) {
+  const Eigen::Vector2d d = point - position;
+  if (std::abs(WrapAngle(std::atan2(d.x(), d.y()) - look_yaw)) > half_angle) return false;
+  const Eigen::Vector3d eye(position.x(), eye_height, position.y());
+  const Eigen::Vector3d there(point.x(), map.GroundHeight(point) + 1.0, point.y());
+  const auto hit = world.CastRay(eye, there);
+  return !hit || hit->fraction >= 0.98;
+}
+
+}  // namespace futureloc::sim
