@@ -61,6 +61,9 @@ scenes::LoadOptions LoadFlags::ToOptions() const {
   else
     throw UsageError(fmt::format("--up must be y or z, not '{}'", up));
   options.ground_pattern = ground_pattern;
+  options.door_pattern = door_pattern;
+  options.walk_level = level;
+  if (level >= 0 && !ground_pattern.empty()) throw UsageError("--level and --ground-pattern exclude each other");
   if (indoor && outdoor) throw UsageError("--indoor and --outdoor exclude each other");
   if (indoor) options.environment = scenes::Environment::kIndoor;
   if (outdoor) options.environment = scenes::Environment::kOutdoor;
@@ -80,6 +83,16 @@ void AddLoadFlags(CLI::App* command, LoadFlags& flags) {
   command->add_option("--ground-pattern", flags.ground_pattern,
                       "regex (case-insensitive) on node, mesh or material names that marks walkable ground; "
                       "default: detect large near-horizontal surfaces at the lowest level");
+  command
+      ->add_option("--door-pattern", flags.door_pattern,
+                   "regex (case-insensitive) on node paths, mesh or material names that marks door leaves, left "
+                   "out as if open; '' keeps doors closed")
+      ->capture_default_str();
+  command
+      ->add_option("--level", flags.level,
+                   "walk this level of an external mesh (its index in `scene info`'s levels, lowest first) instead "
+                   "of the automatic choice")
+      ->check(CLI::Range(0, 10000));
   command->add_flag("--indoor", flags.indoor, "treat an external mesh as an indoor scene");
   command->add_flag("--outdoor", flags.outdoor, "treat an external mesh as an outdoor scene");
   command

@@ -31,11 +31,13 @@ void RegisterEvalCommands(CLI::App& app, Action& action);       // eval, stress
 // command line is parsed, before any file is read or written.
 void RequireFiniteNumbers(CLI::App& app);
 
-// --unit-scale, --up, --ground-pattern, --indoor/--outdoor for commands that load meshes.
+// --unit-scale, --up, --ground-pattern, --door-pattern, --indoor/--outdoor for commands that load meshes.
 struct LoadFlags {
   double unit_scale = 1.0;
   std::string up = "y";
   std::string ground_pattern;
+  std::string door_pattern = scenes::kDefaultDoorPattern;
+  int level = -1;  // scenes::LoadOptions::walk_level
   bool indoor = false;
   bool outdoor = false;
   double import_memory_limit_gb = 8.0;  // scenes::LoadOptions::import_limits

@@ -101,6 +101,7 @@ struct StressExternalFlags {
   std::string up = "y";
   double unit_scale = 1.0;
   std::string ground_pattern;
+  std::string door_pattern = scenes::kDefaultDoorPattern;
   bool indoor = false, outdoor = false;
 };
 
@@ -117,7 +118,8 @@ std::vector<corpus::ExternalScene> StressExternalScenes(const StressExternalFlag
                     {"environment", f.indoor ? "indoor" : "outdoor"},
                     {"up", f.up},
                     {"unit_scale", f.unit_scale},
-                    {"ground_pattern", f.ground_pattern}});
+                    {"ground_pattern", f.ground_pattern},
+                    {"door_pattern", f.door_pattern}});
   try {
     for (const corpus::ExternalScene& scene :
          corpus::CorpusConfigFromJson({{"external_scenes", list}}, "--external", base).external_scenes)
@@ -204,6 +206,11 @@ void RegisterEvalCommands(CLI::App& app, Action& action) {
       ->capture_default_str();
   stress->add_option("--ground-pattern", external->ground_pattern,
                      "--external files' ground: regex on node, mesh or material names (default: detected)");
+  stress
+      ->add_option("--door-pattern", external->door_pattern,
+                   "--external files' door leaves, left out as if open: regex on node paths, mesh or material "
+                   "names; '' keeps doors closed")
+      ->capture_default_str();
   stress->add_flag("--indoor", external->indoor, "--external files are indoor scenes");
   stress->add_flag("--outdoor", external->outdoor, "--external files are outdoor scenes");
   stress->callback([s, stress_model, stress_output, stress_families, external, &action] {

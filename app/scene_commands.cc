@@ -14,6 +14,7 @@
 #include "scenes/overhead_map.h"
 #include "scenes/scene_io.h"
 #include "scenes/scene_summary.h"
+#include "scenes/walkable_levels.h"
 #include "sim/collision_world.h"
 #include "sim/map_destinations.h"
 #include "sim/walkable_map.h"
@@ -35,6 +36,7 @@ struct InfoFlags {
   std::string file;
   bool json = false;
   double cell = 0.1;
+  double step_height = 0.2;  // scenes::WalkableLevelOptions::step_height_m
   LoadFlags load;
 };
 
@@ -113,10 +115,13 @@ void RunInfo(const InfoFlags& flags) {
   const Scene scene = LoadScene(flags.file, flags.load.ToOptions());
   const GroundGrid grid = GridFor(scene, flags.cell);
   const std::vector<DerivedDestination> derived = DerivedDestinations(scene);
+  WalkableLevelOptions level_options;
+  level_options.step_height_m = flags.step_height;
+  const WalkableLevels levels = FindWalkableLevels(scene, level_options);
   if (flags.json)
-    std::printf("%s\n", SceneSummaryJson(scene, grid, flags.file, flags.cell, derived).dump(2).c_str());
+    std::printf("%s\n", SceneSummaryJson(scene, grid, flags.file, flags.cell, derived, &levels).dump(2).c_str());
   else
-    std::fputs(SceneSummaryText(scene, grid, flags.file, flags.cell, derived).c_str(), stdout);
+    std::fputs(SceneSummaryText(scene, grid, flags.file, flags.cell, derived, &levels).c_str(), stdout);
 }
 
 void RunMap(const MapFlags& flags) {
@@ -166,6 +171,11 @@ void RegisterSceneCommands(CLI::App& app, Action& action) {
   info_cmd->add_option("file", info->file, "scene or mesh file (anything assimp reads)")->required();
   info_cmd->add_flag("--json", info->json, "print JSON instead of text");
   info_cmd->add_option("--cell", info->cell, "ground grid cell size, m")->capture_default_str();
+  info_cmd
+      ->add_option("--step-height", info->step_height,
+                   "levels are joined where neighbouring floor surfaces differ by at most this (stairs, kerbs), m")
+      ->check(CLI::Range(0.01, 2.0))
+      ->capture_default_str();
   AddLoadFlags(info_cmd, info->load);
   info_cmd->callback([info, &action] { action = [info] { RunInfo(*info); }; });
 

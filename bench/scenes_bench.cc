@@ -13,6 +13,8 @@
 #include "scenes/ground_grid.h"
 #include "scenes/scene_bytes.h"
 #include "scenes/scene_io.h"
+#include "scenes/walkable_levels.h"
+#include "tests/test_utility/two_storey_house.h"
 
 namespace {
 
@@ -125,6 +127,51 @@ void BM_GroundGrid(benchmark::State& state) {
   state.SetLabel(family);
 }
 
+// Ground detection on a multi-storey building (tests/test_utility's house
+// with range(0) storeys above the ground floor, each with its stairs, on a
+// 30 x 30 m terrain): the levels alone, and the whole indoor import that
+// uses them to pick the building's ground floor.
+// The house file for range(0) upper storeys, removed when done.
+struct HouseFile {
+  std::filesystem::path path;
+  LoadOptions options;
+  explicit HouseFile(int upper_storeys)
+      : path(std::filesystem::temp_directory_path() /
+             ("futureloc-bench-house-" + std::to_string(::getpid()) + ".gltf")) {
+    futureloc::testing::HouseOptions house;
+    house.upper_storeys = upper_storeys;
+    futureloc::testing::WriteTwoStoreyHouse(path, house);
+    options.isolate_import = false;
+    options.environment = Environment::kIndoor;
+  }
+  HouseFile(const HouseFile&) = delete;
+  HouseFile& operator=(const HouseFile&) = delete;
+  ~HouseFile() {
+    std::error_code error;
+    std::filesystem::remove(path, error);
+  }
+};
+
+void BM_WalkableLevels(benchmark::State& state) {
+  const HouseFile house(static_cast<int>(state.range(0)));
+  const Scene scene = LoadScene(house.path, house.options);
+  size_t levels = 0;
+  for (auto _ : state) {
+    const WalkableLevels found = FindWalkableLevels(scene);
+    levels = found.levels.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["levels"] = static_cast<double>(levels);
+  state.counters["triangles"] = static_cast<double>(scene.TriangleCount());
+  state.SetLabel(std::to_string(state.range(0) + 1) + " storeys");
+}
+
+void BM_ImportIndoorBuilding(benchmark::State& state) {
+  const HouseFile house(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(LoadScene(house.path, house.options));
+  state.SetLabel(std::to_string(state.range(0) + 1) + " storeys, indoor ground detection");
+}
+
 void AllFamilies(benchmark::internal::Benchmark* b) {
   for (size_t i = 0; i < Families().size(); ++i) b->Arg(static_cast<int64_t>(i));
   b->Unit(benchmark::kMillisecond);
@@ -134,6 +181,8 @@ BENCHMARK(BM_Make)->Apply(AllFamilies);
 BENCHMARK(BM_MakeExportImport)->Apply(AllFamilies);
 BENCHMARK(BM_GroundGrid)->Apply(AllFamilies);
 BENCHMARK(BM_EncodeDecode)->Apply(AllFamilies);
+BENCHMARK(BM_WalkableLevels)->Arg(1)->Arg(4)->Arg(9)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ImportIndoorBuilding)->Arg(1)->Arg(4)->Arg(9)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Import)->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -4,6 +4,7 @@
 futureloc_add_library(corpus
   SOURCES
     config.cc
+    crowd_annotations.cc
     external_scene.cc
     frame_products.cc
     frame_writer.cc

@@ -138,9 +138,9 @@ std::filesystem::path ResolvePath(const std::string& text, const std::filesystem
 }
 
 const std::vector<std::string>& ExternalSceneKeys() {
-  static const std::vector<std::string> keys = {
-      "file",        "name",         "up",     "unit_scale", "ground_pattern",
-      "environment", "destinations", "weight", "xxh3",       "destinations_xxh3"};
+  static const std::vector<std::string> keys = {"file",           "name",         "up",    "unit_scale",
+                                                "ground_pattern", "door_pattern", "level", "environment",
+                                                "destinations",   "weight",       "xxh3",  "destinations_xxh3"};
   return keys;
 }
 
@@ -199,6 +199,21 @@ ExternalScene ExternalSceneFromJson(const nlohmann::json& value, const std::stri
     } catch (const std::regex_error&) {
       fail("ground_pattern", fmt::format("'{}' is not a valid regular expression", scene.ground_pattern));
     }
+  }
+  scene.door_pattern = text("door_pattern").value_or(scenes::kDefaultDoorPattern);
+  if (!scene.door_pattern.empty()) {
+    try {
+      std::regex(scene.door_pattern, std::regex::ECMAScript | std::regex::icase);
+    } catch (const std::regex_error&) {
+      fail("door_pattern", fmt::format("'{}' is not a valid regular expression", scene.door_pattern));
+    }
+  }
+  if (value.contains("level")) {
+    const nlohmann::json& v = value["level"];
+    if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() > 10000)
+      fail("level", fmt::format("must be a level's index from 0 (`scene info` lists them), not {}", JsonForMessage(v)));
+    scene.level = static_cast<int>(v.get<int64_t>());
+    if (!scene.ground_pattern.empty()) fail("level", "and ground_pattern exclude each other");
   }
   const std::string environment = text("environment").value_or("");
   if (environment != "indoor" && environment != "outdoor")
@@ -270,9 +285,11 @@ nlohmann::json ExternalSceneToJson(const ExternalScene& scene) {
                         {"up", scene.up},
                         {"unit_scale", scene.unit_scale},
                         {"ground_pattern", scene.ground_pattern},
+                        {"door_pattern", scene.door_pattern},
                         {"environment", scene.environment},
                         {"weight", scene.weight},
                         {"xxh3", scene.xxh3}};
+  if (scene.level >= 0) out["level"] = scene.level;
   if (!scene.destinations.empty()) {
     out["destinations"] = scene.destinations.generic_string();
     out["destinations_xxh3"] = scene.destinations_xxh3;
@@ -498,6 +515,19 @@ nlohmann::json CorpusConfigSchema() {
           {"ground_pattern",
            {{"type", "string"},
             {"description", "regex on node, mesh and material names marking the walkable ground; empty: detected"}}},
+          {"door_pattern",
+           {{"type", "string"},
+            {"default", scenes::kDefaultDoorPattern},
+            {"description",
+             "regex on node paths, mesh and material names marking door leaves, left out as if open; "
+             "empty: doors stay closed"}}},
+          {"level",
+           {{"type", "integer"},
+            {"minimum", 0},
+            {"maximum", 10000},
+            {"description",
+             "the walkable level to walk (scene info's index, lowest first); default: the building's "
+             "floor indoors, the terrain outdoors"}}},
           {"environment", {{"enum", {"indoor", "outdoor"}}}},
           {"destinations",
            {{"type", "string"},

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenes/scene_io.h"
+
 #include "sim/episode.h"
 #include "sim/plausible_futures.h"
 
@@ -29,6 +31,11 @@ struct ExternalScene {
   std::string up = "y";                // the file's up axis: "y" or "z"
   double unit_scale = 1.0;             // multiplies every coordinate (0.001 for millimetres)
   std::string ground_pattern;          // regex on node, mesh and material names; empty: detect the ground
+  // Regex on node paths, mesh and material names: door leaves, left out as if
+  // open (scenes::LoadOptions::door_pattern); empty: doors stay as modelled.
+  std::string door_pattern = scenes::kDefaultDoorPattern;
+  // The walkable level to walk (scenes::LoadOptions::walk_level); -1: automatic.
+  int level = -1;
   std::string environment;             // "indoor" or "outdoor" (the records' environment, the splits' mix)
   std::filesystem::path destinations;  // optional JSON/YAML list of destinations; empty: derived from the map
   int weight = 0;                      // units (walks) in this scene; 0 while parsing means walkers_per_scene

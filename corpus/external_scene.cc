@@ -35,6 +35,8 @@ scenes::LoadOptions ExternalLoadOptions(const ExternalScene& scene) {
   options.up = scene.up == "z" ? scenes::UpAxis::kZ : scenes::UpAxis::kY;
   options.unit_scale = scene.unit_scale;
   options.ground_pattern = scene.ground_pattern;
+  options.door_pattern = scene.door_pattern;
+  options.walk_level = scene.level;
   options.environment = scene.environment == "outdoor" ? scenes::Environment::kOutdoor : scenes::Environment::kIndoor;
   return options;
 }

@@ -13,6 +13,7 @@
 #include "core/log.h"
 #include "core/random.h"
 #include "core/stopwatch.h"
+#include "corpus/crowd_annotations.h"
 #include "corpus/external_scene.h"
 #include "corpus/frame_products.h"
 #include "corpus/frame_writer.h"
@@ -33,11 +34,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The episode's feet at `step`, clamped to the last simulated step.
-Eigen::Vector3d FeetAt(const sim::Episode& episode, size_t step) {
-  return episode.feet[std::min(step, episode.feet.size() - 1)];
-}
-
 // The people at one step: as the renderer draws them and as the collision
 // world and the labels see them.
 void CrowdAt(const sim::Episode& episode, size_t step, std::vector<render::PersonInstance>* people,
@@ -53,15 +49,6 @@ void CrowdAt(const sim::Episode& episode, size_t step, std::vector<render::Perso
     crowd->agents.push_back({track.feet[step], 0.25, track.height_m, track.instance_id});
     crowd->feet.emplace_back(track.feet[step].x(), track.feet[step].z());
   }
-}
-
-// The feet every 1 / rate seconds over the horizon after `step`.
-std::vector<Eigen::Vector3d> FutureAfter(const sim::Episode& episode, size_t step) {
-  const int points = static_cast<int>(std::lround(predictor::kTrajectoryHorizonS * predictor::kTrajectoryRateHz));
-  const auto stride = static_cast<size_t>(std::lround(kSimulationRateHz / predictor::kTrajectoryRateHz));
-  std::vector<Eigen::Vector3d> future;
-  for (int j = 1; j <= points; ++j) future.push_back(FeetAt(episode, step + static_cast<size_t>(j) * stride));
-  return future;
 }
 
 // The frame's plausible futures (sim/plausible_futures.h) in the record's
@@ -251,7 +238,7 @@ std::optional<std::string> UnitGenerator::State::MakeFrame(const CorpusUnit& uni
   inputs.frame_id = frame_id;
   inputs.world_from_camera = episode.world_from_camera[step];
   inputs.feet_world = episode.feet[step];
-  inputs.future_world = FutureAfter(episode, step);
+  inputs.future_world = TrackFutureAfter(episode.feet, step);
   std::vector<render::PersonInstance> people;
   CrowdAt(episode, step, &people, &inputs.crowd);
 
@@ -281,6 +268,8 @@ std::optional<std::string> UnitGenerator::State::MakeFrame(const CorpusUnit& uni
       unit, number, frame_id, std::string(scenes::EnvironmentName(scene->info.environment)),
       fs::relative(SceneFile(root, unit), root).generic_string(), config, setting.camera, episode, step, products);
   record.plausible_futures = std::move(plausible);
+  record.people = CrowdAnnotations(episode, step, inputs.world_from_camera, products.true_frame, setting.camera,
+                                   rendered.left_labels);
   const std::string line = WriteFrame(root, unit_dir, FrameStem(number), config, rendered, products, record);
   report.times.write += watch.Seconds();
   return line;

@@ -19,6 +19,8 @@ namespace {
 constexpr size_t kMaxRecordBytes = size_t{1} << 20;
 // A set of plausible futures at its largest is about 100 kB at this count.
 constexpr size_t kMaxPlausibleFutures = 64;
+// The corpus config allows 200 pedestrians; a person is about 2 kB.
+constexpr size_t kMaxPeople = 256;
 
 nlohmann::json PointsJson(const std::vector<Eigen::Vector3d>& points) {
   nlohmann::json array = nlohmann::json::array();
@@ -49,6 +51,39 @@ nlohmann::json PlausibleFuturesJson(const PlausibleFutureSet& set) {
                        {"ego", ego}});
   }
   return {{"true_index", set.true_index}, {"futures", futures}};
+}
+
+nlohmann::json RoundedJson(const Eigen::Vector3d& p) {
+  return {Millimetres(p.x()), Millimetres(p.y()), Millimetres(p.z())};
+}
+nlohmann::json RoundedJson(const Eigen::Vector2d& p) { return {Millimetres(p.x()), Millimetres(p.y())}; }
+
+// The crowd, to the millimetre (and mm/s) like the plausible futures, pixels to the hundredth.
+nlohmann::json PeopleJson(const std::vector<RecordPerson>& people) {
+  nlohmann::json array = nlohmann::json::array();
+  for (const RecordPerson& person : people) {
+    nlohmann::json ego = nlohmann::json::array();
+    for (const Eigen::Vector2d& p : person.future_ego) ego.push_back(RoundedJson(p));
+    nlohmann::json entry = {{"id", person.id},
+                            {"height_m", Millimetres(person.height_m)},
+                            {"position_world", RoundedJson(person.position_world)},
+                            {"velocity_world", RoundedJson(person.velocity_world)},
+                            {"future_world", RoundedPointsJson(person.future_world)},
+                            {"position_camera", RoundedJson(person.position_camera)},
+                            {"velocity_camera", RoundedJson(person.velocity_camera)},
+                            {"future_camera", RoundedPointsJson(person.future_camera)},
+                            {"position_ego", RoundedJson(person.position_ego)},
+                            {"velocity_ego", RoundedJson(person.velocity_ego)},
+                            {"future_ego", ego},
+                            {"visible_pixels", person.visible_pixels}};
+    if (person.bbox) {
+      nlohmann::json box = nlohmann::json::array();
+      for (int i = 0; i < 4; ++i) box.push_back(std::round((*person.bbox)[i] * 100.0) / 100.0);
+      entry["bbox"] = box;
+    }
+    array.push_back(std::move(entry));
+  }
+  return array;
 }
 
 nlohmann::json PlaneJson(const GroundPlaneModel& plane) {
@@ -169,6 +204,62 @@ class RecordReader {
     return set;
   }
 
+  template <int N>
+  Eigen::Matrix<double, N, 1> Vector(const nlohmann::json& value, const char* key) const {
+    if (!value.is_array() || value.size() != N)
+      throw InputError(source_, fmt::format("{} must be an array of {} numbers", key, N));
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = value[static_cast<size_t>(i)].get<double>();
+    if (!v.allFinite()) throw InputError(source_, fmt::format("{} holds NaN or infinity", key));
+    return v;
+  }
+
+  // The crowd: at most kMaxPeople, distinct ids from 1, each future with
+  // `points` points in all three frames, a box with its corners in order.
+  std::vector<RecordPerson> People(const nlohmann::json& value, size_t points) const {
+    const char* key = "people";
+    if (!value.is_array()) throw InputError(source_, fmt::format("{} must be an array of people", key));
+    if (value.size() > kMaxPeople)
+      throw InputError(source_, fmt::format("{} holds {} people, more than {}", key, value.size(), kMaxPeople));
+    std::vector<RecordPerson> people;
+    for (const nlohmann::json& entry : value) {
+      if (!entry.is_object()) throw InputError(source_, fmt::format("{} holds a person that is not an object", key));
+      RecordPerson person;
+      const nlohmann::json& id = entry.at("id");
+      if (!id.is_number_integer() || id.get<int64_t>() < 1 || id.get<int64_t>() > (1 << 20))
+        throw InputError(source_, fmt::format("{}: an id that is not an integer from 1", key));
+      person.id = static_cast<int>(id.get<int64_t>());
+      for (const RecordPerson& other : people)
+        if (other.id == person.id) throw InputError(source_, fmt::format("{}: id {} appears twice", key, person.id));
+      person.height_m = Finite(entry.at("height_m"), "people height_m");
+      if (person.height_m <= 0.0 || person.height_m > 3.0)
+        throw InputError(source_, fmt::format("{}: a height outside (0, 3] m", key));
+      person.position_world = Vector<3>(entry.at("position_world"), "people position_world");
+      person.velocity_world = Vector<3>(entry.at("velocity_world"), "people velocity_world");
+      person.position_camera = Vector<3>(entry.at("position_camera"), "people position_camera");
+      person.velocity_camera = Vector<3>(entry.at("velocity_camera"), "people velocity_camera");
+      person.position_ego = Vector<2>(entry.at("position_ego"), "people position_ego");
+      person.velocity_ego = Vector<2>(entry.at("velocity_ego"), "people velocity_ego");
+      person.future_world = Points3(entry.at("future_world"), "people future_world");
+      person.future_camera = Points3(entry.at("future_camera"), "people future_camera");
+      person.future_ego = Points2(entry.at("future_ego"), "people future_ego");
+      if (person.future_world.size() != points || person.future_camera.size() != points ||
+          person.future_ego.size() != points)
+        throw InputError(source_, fmt::format("{}: every future needs {} points in world, camera and ego, as "
+                                              "future_world has",
+                                              key, points));
+      person.visible_pixels = entry.at("visible_pixels").get<uint64_t>();
+      if (const auto it = entry.find("bbox"); it != entry.end()) {
+        const Eigen::Vector4d box = Vector<4>(*it, "people bbox");
+        if (box[0] > box[2] || box[1] > box[3])
+          throw InputError(source_, fmt::format("{}: a bbox must be [u_min, v_min, u_max, v_max]", key));
+        person.bbox = box;
+      }
+      people.push_back(std::move(person));
+    }
+    return people;
+  }
+
   std::optional<GroundPlaneModel> Plane(const char* key) const {
     const nlohmann::json* value = Find(key);
     if (value == nullptr) return std::nullopt;
@@ -238,6 +329,7 @@ nlohmann::json FrameRecord::ToJson() const {
     j["future_ego"] = ego;
   }
   if (plausible_futures) j["plausible_futures"] = PlausibleFuturesJson(*plausible_futures);
+  if (people) j["people"] = PeopleJson(*people);
   if (!egospace_exact.empty()) j["egospace_exact"] = egospace_exact;
   // A corpus that fitted a stereo plane and found none stores no stereo map: null says so.
   if (!egospace_stereo.empty())
@@ -327,6 +419,7 @@ FrameRecord FrameRecord::FromJson(const nlohmann::json& j, const std::string& so
     if (const auto* v = read.Find("future_ego")) r.future_ego = read.Points2(*v, "future_ego");
     if (const auto* v = read.Find("plausible_futures"))
       r.plausible_futures = read.PlausibleFutures(*v, r.future_world.size());
+    if (const auto* v = read.Find("people")) r.people = read.People(*v, r.future_world.size());
     if (const auto* v = read.Find("ground_plane_stereo_inlier_ratio")) r.ground_plane_stereo_inlier_ratio = v->get<double>();
     if (const auto* v = read.Find("ground_plane_stereo_status")) {
       r.ground_plane_stereo_status = ParseGroundPlaneStatus(v->get<std::string>());
@@ -340,6 +433,19 @@ FrameRecord FrameRecord::FromJson(const nlohmann::json& j, const std::string& so
   r.intrinsics = IntrinsicsFromJson(read.Need("intrinsics"), source);
   r.world_from_camera = RigidFromJson(read.Need("world_from_camera"), source);
   if (!IsRigid(r.world_from_camera, 1e-5)) throw InputError(source, "world_from_camera is not a rigid transform");
+  if (r.people) {
+    if (r.crowd && r.people->size() != *r.crowd)
+      throw InputError(source, fmt::format("people lists {} people but crowd says {}", r.people->size(), *r.crowd));
+    const double pixels = static_cast<double>(r.intrinsics.width) * r.intrinsics.height;
+    for (const RecordPerson& person : *r.people) {
+      if (static_cast<double>(person.visible_pixels) > pixels)
+        throw InputError(source, fmt::format("people: person {} has more visible pixels than the image", person.id));
+      if (person.bbox &&
+          ((*person.bbox)[0] < -0.5 || (*person.bbox)[1] < -0.5 || (*person.bbox)[2] > r.intrinsics.width - 0.5 ||
+           (*person.bbox)[3] > r.intrinsics.height - 0.5))
+        throw InputError(source, fmt::format("people: person {}'s bbox leaves the image", person.id));
+    }
+  }
   if (r.depth_scale && (!std::isfinite(*r.depth_scale) || *r.depth_scale <= 0.0))
     throw InputError(source, "depth_scale must be positive");
   if (!std::isfinite(r.future_rate_hz) || r.future_rate_hz <= 0.0) throw InputError(source, "future_rate_hz must be positive");
@@ -389,6 +495,10 @@ const std::vector<RecordField>& FrameRecordFields() {
       {"plausible_futures",
        "every future the wearer could have walked from here: true_index, and per future its weight, homotopy class, "
        "destination kind and points in world, camera and ego frames"},
+      {"people",
+       "the crowd at this frame, per person: id (labels_instance 32768 + id), height_m, position, velocity (m/s) and "
+       "the next 15 s of feet positions in world, camera and ego frames (millimetres), visible_pixels in the left "
+       "image, and bbox (u_min, v_min, u_max, v_max: the whole body, clipped to the image) when visible"},
       {"left", "the left image (full mode)"},
       {"right", "the right image (full mode)"},
       {"depth", "the depth image training uses (a corpus: the stereo depth)"},

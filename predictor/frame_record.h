@@ -79,6 +79,30 @@ struct PlausibleFutureSet {
   bool operator==(const PlausibleFutureSet&) const = default;
 };
 
+// One crowd member at the frame (a futureloc corpus: docs/dataset.md, "The
+// crowd"): where it stands and goes, in the record's three frames, over the
+// same horizon and at the same rate as the wearer's future.
+struct RecordPerson {
+  // The crowd member's number from 1, the same in every frame of the unit:
+  // its pixels in labels_instance are kPersonInstance16 (32768) + id, and the
+  // ETH/UCY export names it id + 1 (the wearer is 1).
+  int id = 0;
+  double height_m = 0.0;
+  // Feet on the ground; velocity in m/s (central difference at the simulation rate).
+  Eigen::Vector3d position_world = Eigen::Vector3d::Zero(), velocity_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position_camera = Eigen::Vector3d::Zero(), velocity_camera = Eigen::Vector3d::Zero();
+  Eigen::Vector2d position_ego = Eigen::Vector2d::Zero(), velocity_ego = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector3d> future_world, future_camera;
+  Trajectory2d future_ego;
+  // Pixels of the left image that show this person (0: hidden or out of view).
+  uint64_t visible_pixels = 0;
+  // The whole body's box in the left image (u_min, v_min, u_max, v_max, pixel
+  // centres at integers), occluded parts included and clipped to the image;
+  // present when the person is visible.
+  std::optional<Eigen::Vector4d> bbox;
+  bool operator==(const RecordPerson&) const = default;
+};
+
 struct FrameRecord {
   // Where the record was read from ("<manifest>:<line>") and the directory
   // its paths are relative to. Not part of the JSON.
@@ -116,6 +140,8 @@ struct FrameRecord {
   // What else the wearer could have done over the same horizon (corpora
   // generated with `futures_count` > 0).
   std::optional<PlausibleFutureSet> plausible_futures;
+  // The other pedestrians (a futureloc corpus; `crowd` of them), by id.
+  std::optional<std::vector<RecordPerson>> people;
 
   // Files, relative paths ("" when absent).
   std::string depth;  // the depth image training uses (a corpus: the stereo depth)

@@ -24,5 +24,6 @@ futureloc_add_library(scenes
     scene_bytes.cc
     scene_io.cc
     scene_summary.cc
+    walkable_levels.cc
   PUBLIC_DEPS futureloc::core
   PRIVATE_DEPS futureloc::assimp futureloc::opencv nlohmann_json::nlohmann_json)

@@ -25,6 +25,7 @@
 #include "core/log.h"
 #include "scenes/mesh_precheck.h"
 #include "scenes/scene_bytes.h"
+#include "scenes/walkable_levels.h"
 
 namespace futureloc::scenes {
 namespace fs = std::filesystem;
@@ -198,6 +199,7 @@ struct ImportedMesh {
   Mesh mesh;
   bool own_name = false;  // the name said label:instance:name
   std::string node_name, material_name;
+  std::string node_path;  // the node's ancestors' names and its own, '/'-separated
 };
 
 Eigen::Vector3f ToWorld(const aiVector3D& v, const LoadOptions& options) {
@@ -205,6 +207,9 @@ Eigen::Vector3f ToWorld(const aiVector3D& v, const LoadOptions& options) {
   if (options.up == UpAxis::kZ) return {s * v.x, s * v.z, -s * v.y};  // rotate -90 deg about X
   return {s * v.x, s * v.y, s * v.z};
 }
+
+void SplitGround(std::vector<ImportedMesh>& meshes, const std::vector<std::vector<uint8_t>>& is_ground, Scene& scene,
+                 uint32_t& next_instance);
 
 void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options, const std::string& source,
                   Scene& scene, uint32_t& next_instance) {
@@ -245,6 +250,49 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
       throw InputError(source,
                        "no detectable ground: the mesh has no upward-facing near-horizontal surface "
                        "(check --up, or name the ground with --ground-pattern)");
+    // An indoor scene walks its building's floor: the lowest level with
+    // something above most of it (a storey, a roof) and a tenth of the
+    // covered levels' area, so that the terrain a house stands on is not
+    // taken for its ground floor. Only that level's triangles become ground:
+    // a rug or a low platform on it stays an obstacle the ground grid's step
+    // rule lets people walk over, and the terrain at a door step's height is
+    // not the floor. Scenes without such a level (an interior without
+    // ceilings) and outdoor scenes take the rule below.
+    // A level named by the options (LoadOptions::walk_level) is walked whatever the environment.
+    if (options.environment == Environment::kIndoor || options.walk_level >= 0) {
+      std::vector<const Mesh*> all;
+      for (const ImportedMesh& im : meshes) all.push_back(&im.mesh);
+      WalkableLevelOptions level_options;
+      level_options.max_slope_deg = options.ground_max_slope_deg;
+      const WalkableLevels levels = FindWalkableLevels(all, level_options);
+      std::optional<size_t> chosen;
+      if (options.walk_level >= 0) {
+        if (static_cast<size_t>(options.walk_level) >= levels.levels.size()) {
+          if (levels.levels.empty())
+            throw InputError(
+                source, fmt::format("level {} does not exist: the mesh has no walkable level", options.walk_level));
+          std::vector<std::string> heights;
+          for (const WalkableLevel& level : levels.levels) heights.push_back(fmt::format("{:.2f} m", level.height_m));
+          throw InputError(source, fmt::format("level {} does not exist: the mesh has {} walkable levels at {}",
+                                               options.walk_level, heights.size(), fmt::join(heights, ", ")));
+        }
+        chosen = static_cast<size_t>(options.walk_level);
+      } else {
+        double covered_area = 0.0;
+        for (const WalkableLevel& level : levels.levels)
+          if (level.covered_share >= 0.5) covered_area += level.area_m2;
+        for (size_t k = 0; k < levels.levels.size() && !chosen; ++k)
+          if (levels.levels[k].covered_share >= 0.5 && levels.levels[k].area_m2 >= 0.10 * covered_area) chosen = k;
+      }
+      if (chosen) {
+        for (size_t m = 0; m < meshes.size(); ++m) is_ground[m].assign(meshes[m].mesh.triangle_count(), 0);
+        for_each_up([&](size_t m, size_t t, double, float) {
+          if (levels.triangle_level[m][t] == static_cast<int>(*chosen)) is_ground[m][t] = 1;
+        });
+        SplitGround(meshes, is_ground, scene, next_instance);
+        return;
+      }
+    }
     // The lowest level that holds at least 10% of all upward area.
     std::optional<float> ground_y;
     for (const auto& [bin, area] : area_by_level)
@@ -262,7 +310,12 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
       if (std::abs(y - *ground_y) <= tolerance) is_ground[m][t] = 1;
     });
   }
-  // Split each external mesh into its ground part and the rest.
+  SplitGround(meshes, is_ground, scene, next_instance);
+}
+
+// Splits each external mesh into its ground part and the rest.
+void SplitGround(std::vector<ImportedMesh>& meshes, const std::vector<std::vector<uint8_t>>& is_ground, Scene& scene,
+                 uint32_t& next_instance) {
   for (size_t m = 0; m < meshes.size(); ++m) {
     ImportedMesh& im = meshes[m];
     if (im.own_name) continue;
@@ -356,8 +409,9 @@ std::vector<ImportedMesh> WalkSceneGraph(const aiScene& ai_scene, const LoadOpti
   struct Pending {
     const aiNode* node;
     aiMatrix4x4 world_from_node;
+    std::string path;
   };
-  std::vector<Pending> stack = {{ai->mRootNode, ai->mRootNode->mTransformation}};
+  std::vector<Pending> stack = {{ai->mRootNode, ai->mRootNode->mTransformation, ai->mRootNode->mName.C_Str()}};
   size_t visited = 0;
   while (!stack.empty()) {
     const Pending top = stack.back();
@@ -382,6 +436,7 @@ std::vector<ImportedMesh> WalkSceneGraph(const aiScene& ai_scene, const LoadOpti
         throw InputError(source, "a mesh refers to a material that does not exist");
       ImportedMesh im;
       im.node_name = node_name;
+      im.node_path = top.path;
       im.material_name = materials.name(am->mMaterialIndex);
       const std::string mesh_name = am->mName.C_Str();
       // OBJ importers name a group's further per-material meshes after the
@@ -428,15 +483,41 @@ std::vector<ImportedMesh> WalkSceneGraph(const aiScene& ai_scene, const LoadOpti
     // Push in reverse so that children are visited in file order.
     for (unsigned c = node->mNumChildren; c-- > 0;)
       if (node->mChildren[c])
-        stack.push_back({node->mChildren[c], top.world_from_node * node->mChildren[c]->mTransformation});
+        stack.push_back({node->mChildren[c], top.world_from_node * node->mChildren[c]->mTransformation,
+                         top.path + "/" + node->mChildren[c]->mName.C_Str()});
   }
   return meshes;
 }
 
 // futureloc's own meshes keep their labels; the others become ground or
 // obstacle parts (by the ground pattern, or detected).
+// Door leaves of an external file (LoadOptions::door_pattern) leave the
+// scene, as if open.
+void OpenDoors(std::vector<ImportedMesh>& meshes, const LoadOptions& options, const std::string& source) {
+  if (options.door_pattern.empty()) return;
+  const std::regex pattern(options.door_pattern, std::regex::ECMAScript | std::regex::icase);
+  const auto is_door = [&](const ImportedMesh& im) {
+    return !im.own_name && (std::regex_search(im.node_path, pattern) || std::regex_search(im.mesh.name, pattern) ||
+                            std::regex_search(im.material_name, pattern));
+  };
+  size_t opened = 0, triangles = 0;
+  for (const ImportedMesh& im : meshes)
+    if (is_door(im)) {
+      ++opened;
+      triangles += im.mesh.triangle_count();
+    }
+  if (opened == 0) return;
+  if (opened == meshes.size())
+    throw InputError(
+        source, fmt::format("every mesh matches the door pattern '{}' (set another, or none)", options.door_pattern));
+  meshes.erase(std::remove_if(meshes.begin(), meshes.end(), is_door), meshes.end());
+  LogInfo("{}: {} door meshes ({} triangles) left out as open doors (an empty door pattern keeps them)", source, opened,
+          triangles);
+}
+
 void AdoptMeshes(std::vector<ImportedMesh>& meshes, const LoadOptions& options, const std::string& source,
                  uint32_t max_own_instance, Scene& scene) {
+  OpenDoors(meshes, options, source);
   bool any_external = false;
   for (ImportedMesh& im : meshes) {
     if (im.own_name)
@@ -544,12 +625,24 @@ void LoadOptions::Check() const {
   if (!std::isfinite(ground_level_tolerance_m) || ground_level_tolerance_m < 0.0 || ground_level_tolerance_m > 5.0)
     throw InputError("load options", "ground level tolerance must lie in [0, 5] m");
   import_limits.Check();
+  if (walk_level < -1 || walk_level > 10000)
+    throw InputError("load options", fmt::format("level {} must be -1 (automatic) or a level's index", walk_level));
+  if (walk_level >= 0 && !ground_pattern.empty())
+    throw InputError("load options", "a level to walk and a ground pattern exclude each other");
   if (!ground_pattern.empty()) {
     try {
       std::regex(ground_pattern, std::regex::ECMAScript | std::regex::icase);
     } catch (const std::regex_error& e) {
       throw InputError("load options",
                        fmt::format("ground pattern '{}' is not a valid regular expression", ground_pattern));
+    }
+  }
+  if (!door_pattern.empty()) {
+    try {
+      std::regex(door_pattern, std::regex::ECMAScript | std::regex::icase);
+    } catch (const std::regex_error& e) {
+      throw InputError("load options",
+                       fmt::format("door pattern '{}' is not a valid regular expression", door_pattern));
     }
   }
 }
@@ -572,9 +665,9 @@ namespace {
 // bytes, never a user's) names the file and the options, the reply is the
 // encoded scene. Binary, not JSON: a path need not be UTF-8.
 struct ImportRequestFields {
-  std::string path, source, ground_pattern;
+  std::string path, source, ground_pattern, door_pattern;
   double unit_scale = 1.0, ground_max_slope_deg = 0.0, ground_level_tolerance_m = 0.0;
-  int32_t up = 0, environment = 0;
+  int32_t up = 0, environment = 0, walk_level = -1;
   uint64_t max_file_bytes = 0;
 };
 
@@ -588,11 +681,13 @@ std::string EncodeImportRequest(const ImportRequestFields& f) {
   put_text(f.path);
   put_text(f.source);
   put_text(f.ground_pattern);
+  put_text(f.door_pattern);
   put(f.unit_scale);
   put(f.ground_max_slope_deg);
   put(f.ground_level_tolerance_m);
   put(f.up);
   put(f.environment);
+  put(f.walk_level);
   put(f.max_file_bytes);
   return out;
 }
@@ -615,11 +710,13 @@ ImportRequestFields DecodeImportRequest(const std::string& bytes) {
   get_text(&f.path);
   get_text(&f.source);
   get_text(&f.ground_pattern);
+  get_text(&f.door_pattern);
   get(&f.unit_scale);
   get(&f.ground_max_slope_deg);
   get(&f.ground_level_tolerance_m);
   get(&f.up);
   get(&f.environment);
+  get(&f.walk_level);
   get(&f.max_file_bytes);
   FL_CHECK_MSG(offset == bytes.size(), "import request: trailing bytes");
   return f;
@@ -631,9 +728,11 @@ std::string ImportRequest(const std::string& request) {
   options.unit_scale = f.unit_scale;
   options.up = static_cast<UpAxis>(f.up);
   options.ground_pattern = f.ground_pattern;
+  options.door_pattern = f.door_pattern;
   options.ground_max_slope_deg = f.ground_max_slope_deg;
   options.ground_level_tolerance_m = f.ground_level_tolerance_m;
   options.environment = static_cast<Environment>(f.environment);
+  options.walk_level = f.walk_level;
   options.max_file_bytes = f.max_file_bytes;
   return EncodeScene(ImportWithAssimp(fs::path(f.path), options, f.source));
 }
@@ -669,11 +768,13 @@ Scene LoadScene(const fs::path& path, const LoadOptions& options) {
   request.path = fs::absolute(path).string();  // the server keeps the working directory it was forked in
   request.source = source;
   request.ground_pattern = options.ground_pattern;
+  request.door_pattern = options.door_pattern;
   request.unit_scale = options.unit_scale;
   request.ground_max_slope_deg = options.ground_max_slope_deg;
   request.ground_level_tolerance_m = options.ground_level_tolerance_m;
   request.up = static_cast<int32_t>(options.up);
   request.environment = static_cast<int32_t>(options.environment);
+  request.walk_level = options.walk_level;
   request.max_file_bytes = options.max_file_bytes;
   return DecodeScene(
       RunIsolatedTask(&ImportRequest, EncodeImportRequest(request), options.import_limits, source, "import"));

@@ -19,6 +19,9 @@ namespace futureloc::scenes {
 
 enum class UpAxis { kY, kZ };
 
+inline constexpr const char* kDefaultDoorPattern =
+    "^(?!.*(frame|lining|casing|handle|knob|stop)).*(^|[^a-z]|ifc)doors?([^a-z]|$)";
+
 struct LoadOptions {
   // Multiplies every coordinate (0.001 for a mesh in millimetres).
   double unit_scale = 1.0;
@@ -29,6 +32,20 @@ struct LoadOptions {
   // ground automatically (upward surfaces within ground_max_slope_deg of
   // horizontal at the lowest level holding a large share of such area).
   std::string ground_pattern;
+  // ECMAScript regex matched (case-insensitively) against each mesh's node
+  // path (its ancestors' names and its own, joined by '/'), mesh and material
+  // names: matching meshes of an external file are door leaves, left out of
+  // the scene as if open, so that rooms behind closed doors are reachable
+  // and visible. Empty: doors stay as modelled. futureloc's own meshes are
+  // never touched. The default (kDefaultDoorPattern) takes "door" as a word
+  // or after "Ifc" (assimp names IFC nodes IfcDoor_<name>_<id>), and spares
+  // frames, linings, casings, handles and stops.
+  std::string door_pattern = kDefaultDoorPattern;
+  // The walkable level to walk (its index in FindWalkableLevels' list,
+  // lowest first; `scene info` lists them), instead of the automatic choice:
+  // one storey of a building at a time. -1: automatic. Excludes
+  // ground_pattern.
+  int walk_level = -1;
   double ground_max_slope_deg = 15.0;
   double ground_level_tolerance_m = 0.25;
   // Indoor or outdoor, for external files that do not say.

@@ -21,10 +21,21 @@ std::string CountByKind(const std::vector<DerivedDestination>& derived) {
   for (const auto& [kind, count] : counts) text += fmt::format("{}{} {}", text.empty() ? "" : ", ", kind, count);
   return text;
 }
+
+// Per level, whether it holds ground triangles of the scene (walkers walk it).
+std::vector<bool> WalkedLevels(const Scene& scene, const WalkableLevels& levels) {
+  std::vector<bool> walked(levels.levels.size(), false);
+  for (size_t m = 0; m < scene.meshes.size() && m < levels.triangle_level.size(); ++m)
+    if (scene.meshes[m].label == PartLabel::kGround)
+      for (const int level : levels.triangle_level[m])
+        if (level >= 0) walked[static_cast<size_t>(level)] = true;
+  return walked;
+}
 }  // namespace
 
 nlohmann::ordered_json SceneSummaryJson(const Scene& scene, const GroundGrid& grid, const std::string& file,
-                                        double cell_m, const std::vector<DerivedDestination>& derived) {
+                                        double cell_m, const std::vector<DerivedDestination>& derived,
+                                        const WalkableLevels* levels) {
   const SceneStats stats = ComputeStats(scene);
   const Eigen::Vector3f lo = stats.bounds.min(), hi = stats.bounds.max();
   nlohmann::ordered_json j;
@@ -50,11 +61,26 @@ nlohmann::ordered_json SceneSummaryJson(const Scene& scene, const GroundGrid& gr
       list.push_back({{"kind", d.kind}, {"position", {d.position.x(), d.position.y(), d.position.z()}}});
     j["derived_destinations"] = list;
   }
+  if (levels) {
+    const std::vector<bool> walked = WalkedLevels(scene, *levels);
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (size_t k = 0; k < levels->levels.size(); ++k) {
+      const WalkableLevel& level = levels->levels[k];
+      list.push_back({{"height_m", level.height_m},
+                      {"area_m2", level.area_m2},
+                      {"covered_share", level.covered_share},
+                      {"component", level.component},
+                      {"walked", walked[k]},
+                      {"bounds_min", {level.bounds.min().x(), level.bounds.min().y()}},
+                      {"bounds_max", {level.bounds.max().x(), level.bounds.max().y()}}});
+    }
+    j["levels"] = list;
+  }
   return j;
 }
 
 std::string SceneSummaryText(const Scene& scene, const GroundGrid& grid, const std::string& file, double cell_m,
-                             const std::vector<DerivedDestination>& derived) {
+                             const std::vector<DerivedDestination>& derived, const WalkableLevels* levels) {
   const SceneStats stats = ComputeStats(scene);
   const Eigen::Vector3f lo = stats.bounds.min(), hi = stats.bounds.max();
   std::string by_label, pois;
@@ -81,6 +107,17 @@ std::string SceneSummaryText(const Scene& scene, const GroundGrid& grid, const s
     out += fmt::format("derived from the walkable map: {} ({})\n", derived.size(), CountByKind(derived));
     for (const DerivedDestination& d : derived)
       out += fmt::format("  {:<12} {:8.2f} {:7.2f} {:8.2f}\n", d.kind, d.position.x(), d.position.y(), d.position.z());
+  }
+  if (levels) {
+    const std::vector<bool> walked = WalkedLevels(scene, *levels);
+    out += fmt::format("levels:      {} ({} joined sets; walkers walk those marked *)\n", levels->levels.size(),
+                       levels->components);
+    for (size_t k = 0; k < levels->levels.size(); ++k) {
+      const WalkableLevel& level = levels->levels[k];
+      out += fmt::format("  {} {:2}  height {:7.2f} m  {:9.1f} m^2  covered {:3.0f}%  joined set {}\n",
+                         walked[k] ? '*' : ' ', k, level.height_m, level.area_m2, 100.0 * level.covered_share,
+                         level.component);
+    }
   }
   return out;
 }

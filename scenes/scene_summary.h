@@ -10,6 +10,7 @@
 
 #include "scenes/ground_grid.h"
 #include "scenes/scene.h"
+#include "scenes/walkable_levels.h"
 
 namespace futureloc::scenes {
 
@@ -23,10 +24,14 @@ struct DerivedDestination {
 
 // `file` is the name the scene was read from; `grid` its ground grid at
 // `cell_m`; `derived` the destinations derived from its walkable map (listed
-// one by one).
+// one by one); `levels` its walkable levels (FindWalkableLevels on `scene`),
+// each listed with its height, area, cover, component and whether walkers
+// walk it (it holds the scene's ground).
 nlohmann::ordered_json SceneSummaryJson(const Scene& scene, const GroundGrid& grid, const std::string& file,
-                                        double cell_m, const std::vector<DerivedDestination>& derived = {});
+                                        double cell_m, const std::vector<DerivedDestination>& derived = {},
+                                        const WalkableLevels* levels = nullptr);
 std::string SceneSummaryText(const Scene& scene, const GroundGrid& grid, const std::string& file, double cell_m,
-                             const std::vector<DerivedDestination>& derived = {});
+                             const std::vector<DerivedDestination>& derived = {},
+                             const WalkableLevels* levels = nullptr);
 
 }  // namespace futureloc::scenes

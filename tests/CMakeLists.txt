@@ -20,8 +20,8 @@ add_subdirectory(core)
 add_subdirectory(predictor)
 if(NOT FUTURELOC_PREDICTOR_ONLY)
   # Constructed scenes with known answers (for scenes, render, sim and eval tests).
-  add_library(futureloc_test_scenes STATIC test_utility/synthetic_scenes.cc)
-  target_link_libraries(futureloc_test_scenes PUBLIC futureloc::scenes)
+  add_library(futureloc_test_scenes STATIC test_utility/synthetic_scenes.cc test_utility/two_storey_house.cc)
+  target_link_libraries(futureloc_test_scenes PUBLIC futureloc::scenes nlohmann_json::nlohmann_json)
 
   add_subdirectory(scenes)
   add_subdirectory(render)

@@ -13,17 +13,20 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/image_io.h"
 #include "corpus/config.h"
 #include "corpus/external_scene.h"
 #include "corpus/generation.h"
 #include "corpus/layout.h"
 #include "corpus/maintenance.h"
+#include "predictor/frame_record.h"
 #include "scenes/families.h"
 #include "scenes/scene_io.h"
 #include "sim/collision_world.h"
 #include "sim/map_destinations.h"
 #include "sim/walkable_map.h"
 #include "tests/test_utility/test_utility.h"
+#include "tests/test_utility/two_storey_house.h"
 
 namespace futureloc::corpus {
 namespace {
@@ -198,6 +201,62 @@ TEST(ExternalScenes, UnitsFromAForeignMeshVerify) {
     EXPECT_TRUE(leg["kind"] == "room" || leg["kind"] == "doorway" || leg["kind"] == "corridor_end" ||
                 leg["kind"] == "random")
         << leg;
+}
+
+// A two-storey house as a BIM tool exports it (glTF, doors, stairs, a terrain
+// plate around it), twice: by default and with its first floor (`level: 2`,
+// the third level from below after the terrain and the ground floor). Its
+// units verify, each walks its own storey inside the house (not the
+// terrain), and every pixel the renderer labels ground lies on that storey's
+// floor.
+TEST(ExternalScenes, AHouseFromABimToolGivesUnitsOnEachStorey) {
+  setenv("LP_NUM_THREADS", "1", 1);
+  const fs::path dir = testing::ScratchDir();
+  testing::WriteTwoStoreyHouse(dir / "house.gltf");
+  testing::WriteTextFile(dir / "corpus.yaml", R"(scenes: {}
+duration_s: 16.5
+width: 320
+height: 240
+num_disparities: 48
+external_scenes:
+  - file: house.gltf
+    environment: indoor
+    weight: 1
+  - file: house.gltf
+    name: house_first_floor
+    environment: indoor
+    level: 2
+    weight: 1
+)");
+  const CorpusConfig config = ReadCorpusConfig(dir / "corpus.yaml", CorpusConfig());
+  Generate(Request(config, dir / "corpus"));
+  const VerifyReport report = VerifyCorpus(dir / "corpus");
+  for (const std::string& problem : report.problems) ADD_FAILURE() << problem;
+  EXPECT_EQ(report.complete_units, 2u);
+  std::map<std::string, size_t> ground_pixels, frames;
+  for (const predictor::FrameRecord& r : predictor::ReadFrameRecords(dir / "corpus")) {
+    const bool first_floor = r.unit->find("first_floor") != std::string::npos;
+    const double floor = first_floor ? 3.0 : 0.15;
+    ++frames[*r.unit];
+    for (const Eigen::Vector3d& p : r.future_world) {
+      EXPECT_NEAR(p.y(), floor, 0.01) << r.source << ": the walk leaves its storey";
+      EXPECT_TRUE(std::abs(p.x()) < 5.0 && std::abs(p.z()) < 4.0) << r.source << ": the walk leaves the house";
+    }
+    const Image<uint8_t> parts = DecodePngGray8(testing::ReadTextFile(r.Resolve(r.labels_semantic)), r.labels_semantic);
+    const Image<uint16_t> depth = DecodePngGray16(testing::ReadTextFile(r.Resolve(r.depth_exact)), r.depth_exact);
+    for (int v = 0; v < parts.height(); v += 2)
+      for (int u = 0; u < parts.width(); u += 2) {
+        if (parts.at(u, v) != static_cast<uint8_t>(scenes::PartLabel::kGround) || depth.at(u, v) == 0) continue;
+        const Eigen::Vector3d world = r.world_from_camera * r.intrinsics.Unproject(u, v, depth.at(u, v) * 0.001);
+        ASSERT_NEAR(world.y(), floor, 0.03) << r.source << " pixel " << u << ", " << v;
+        ++ground_pixels[*r.unit];
+      }
+  }
+  ASSERT_EQ(frames.size(), 2u);
+  for (const auto& [unit, count] : frames) {
+    EXPECT_EQ(count, PlannedFrames(config)) << unit;  // frames per unit
+    EXPECT_GT(ground_pixels[unit], 1000u) << unit;
+  }
 }
 
 TEST(ExternalScenes, SceneInfoListsTheDerivedDestinations) {

@@ -336,6 +336,87 @@ TEST(Corpus, InstanceMasksAgreeWithThePartLabels) {
   EXPECT_GT(person_pixels, 0u) << "no frame of the small corpus sees anyone";
 }
 
+// The crowd in every record (`people`) is the episode's crowd at the frame:
+// positions and futures on its tracks, the same points in the camera and ego
+// frames, velocities the tracks' central differences, visible pixels those of
+// its instance in labels_instance, and a box holding all of them and the
+// projected feet.
+TEST(Corpus, CrowdAnnotationsAgreeWithTheEpisodeAndTheMasks) {
+  const fs::path& root = SmallCorpus();
+  const CorpusConfig config = ReadCorpusDirectoryConfig(root);
+  std::map<std::string, sim::Episode> episodes;
+  for (const CorpusUnit& unit : CorpusUnits(config))
+    episodes.emplace(unit.name(), sim::ReadEpisode(UnitDirectory(root, unit) / "episode.json"));
+  size_t people_seen = 0, boxes = 0, feet_in_boxes = 0;
+  for (const predictor::FrameRecord& r : predictor::ReadFrameRecords(root)) {
+    const sim::Episode& episode = episodes.at(*r.unit);
+    ASSERT_TRUE(r.people) << r.source;
+    ASSERT_EQ(r.people->size(), episode.crowd.size()) << r.source;
+    const auto step = static_cast<size_t>(std::lround(*r.time_s * kSimulationRateHz));
+    const Rigid3 camera_from_world = r.world_from_camera.inverse();
+    const predictor::EgoFrame ego = predictor::EgoFrame::FromGroundPlane(*r.ground_plane_camera);
+    const Image<uint16_t> instances =
+        DecodePngGray16(testing::ReadTextFile(r.Resolve(r.labels_instance)), r.labels_instance);
+    for (size_t i = 0; i < r.people->size(); ++i) {
+      const predictor::RecordPerson& person = (*r.people)[i];
+      ASSERT_EQ(person.id, static_cast<int>(i) + 1) << r.source;
+      const sim::CrowdTrack& track = episode.crowd.at(i);
+      ASSERT_EQ(track.instance_id - scenes::kAgentInstanceBase, static_cast<uint32_t>(person.id));
+      EXPECT_NEAR((person.position_world - track.feet.at(step)).norm(), 0.0, 1e-3) << r.source;
+      ASSERT_EQ(person.future_world.size(), r.future_world.size());
+      for (size_t j = 0; j < person.future_world.size(); ++j) {
+        const size_t at = std::min(step + (j + 1) * 15, track.feet.size() - 1);
+        EXPECT_NEAR((person.future_world[j] - track.feet[at]).norm(), 0.0, 1e-3) << r.source << " point " << j;
+        EXPECT_NEAR((person.future_camera[j] - camera_from_world * person.future_world[j]).norm(), 0.0, 2e-3);
+      }
+      const predictor::Trajectory2d in_ego = predictor::FutureInEgoFrame(person.future_world, r.world_from_camera, ego,
+                                                                         static_cast<int>(person.future_world.size()));
+      for (size_t j = 0; j < in_ego.size(); ++j) EXPECT_NEAR((person.future_ego[j] - in_ego[j]).norm(), 0.0, 3e-3);
+      if (step >= 1 && step + 1 < track.feet.size()) {
+        const Eigen::Vector3d difference = (track.feet[step + 1] - track.feet[step - 1]) * episode.rate_hz / 2.0;
+        EXPECT_NEAR((person.velocity_world - difference).norm(), 0.0, 2e-3) << r.source;
+      }
+      EXPECT_NEAR(person.velocity_camera.norm(), person.velocity_world.norm(), 2e-3);
+      EXPECT_NEAR((person.position_camera - camera_from_world * person.position_world).norm(), 0.0, 2e-3);
+
+      uint64_t pixels = 0;
+      Eigen::Vector2d low(1e9, 1e9), high(-1e9, -1e9);
+      for (int v = 0; v < instances.height(); ++v)
+        for (int u = 0; u < instances.width(); ++u)
+          if (instances.at(u, v) == kPersonInstance16 + person.id) {
+            ++pixels;
+            low = low.cwiseMin(Eigen::Vector2d(u, v));
+            high = high.cwiseMax(Eigen::Vector2d(u, v));
+          }
+      EXPECT_EQ(person.visible_pixels, pixels) << r.source << " person " << person.id;
+      ASSERT_EQ(person.bbox.has_value(), pixels > 0) << r.source << " person " << person.id;
+      if (pixels == 0) continue;
+      ++people_seen;
+      const Eigen::Vector4d& box = *person.bbox;
+      // Every pixel of the person lies in its box (rasterised pixel centres
+      // are inside the projected triangles, to half a pixel).
+      EXPECT_LE(box[0], low.x() + 0.5) << r.source << " person " << person.id;
+      EXPECT_LE(box[1], low.y() + 0.5) << r.source << " person " << person.id;
+      EXPECT_GE(box[2], high.x() - 0.5) << r.source << " person " << person.id;
+      EXPECT_GE(box[3], high.y() - 0.5) << r.source << " person " << person.id;
+      ++boxes;
+      if (person.position_camera.z() > 0.1) {
+        const Eigen::Vector2d feet = r.intrinsics.Project(person.position_camera);
+        if (r.intrinsics.InImage(feet)) {
+          EXPECT_TRUE(feet.x() >= box[0] - 0.01 && feet.x() <= box[2] + 0.01 && feet.y() >= box[1] - 0.01 &&
+                      feet.y() <= box[3] + 0.01)
+              << r.source << " person " << person.id << ": feet at " << feet.transpose() << ", box " << box.transpose();
+          ++feet_in_boxes;
+        }
+      }
+    }
+  }
+  EXPECT_GT(people_seen, 0u) << "no frame of the small corpus sees anyone";
+  EXPECT_GT(boxes, 0u);
+  RecordProperty("visible_people", static_cast<int>(people_seen));
+  RecordProperty("feet_in_view", static_cast<int>(feet_in_boxes));
+}
+
 TEST(Corpus, TrainingReadsTheCorpus) {
   const fs::path& root = SmallCorpus();
   const std::vector<predictor::FrameRecord> records = predictor::ReadFrameRecords(root);

@@ -559,8 +559,11 @@ TEST(Evaluation, TheMultiFutureSectionIsAbsentWithoutSetsAndPresentWithThem) {
   }
   // The sets change no precision against the true future.
   nlohmann::json with_metrics = KeyMetrics(with);
-  for (const auto& [key, value] : without_metrics.items())
-    if (key.rfind("precision/", 0) == 0) EXPECT_EQ(with_metrics.at(key), value) << key;
+  for (const auto& [key, value] : without_metrics.items()) {
+    if (key.rfind("precision/", 0) == 0) {
+      EXPECT_EQ(with_metrics.at(key), value) << key;
+    }
+  }
   for (const char* key : {"coverage/egospace_optimized/all/0-5/k1", "coverage/every_future/indoor/10-15/k100",
                           "best_possible_precision/all/5-10/k1", "best_possible_precision/outdoor/0-5/k100",
                           "futures/all/share_multi_class", "futures/all/mean_futures", "futures/all/mean_classes",

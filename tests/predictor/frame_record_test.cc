@@ -64,6 +64,29 @@ FrameRecord CorpusLikeRecord() {
     set.futures.push_back(f);
   }
   r.plausible_futures = set;
+  // The crowd: five people, to the millimetre, one of them in view.
+  r.people.emplace();
+  for (int id = 1; id <= 5; ++id) {
+    RecordPerson person;
+    person.id = id;
+    person.height_m = 1.5 + 0.125 * id;
+    person.position_world = Eigen::Vector3d(0.5 * id, 0.0, 4.0);
+    person.velocity_world = Eigen::Vector3d(0.0, 0.0, -1.25);
+    person.position_camera = Eigen::Vector3d(0.25 * id, 1.6, 6.0);
+    person.velocity_camera = Eigen::Vector3d(0.0, 0.0, -1.25);
+    person.position_ego = Eigen::Vector2d(-0.25 * id, 6.0);
+    person.velocity_ego = Eigen::Vector2d(0.0, -1.25);
+    for (int i = 1; i <= 30; ++i) {
+      person.future_world.emplace_back(0.5 * id, 0.0, 4.0 - 0.625 * i);
+      person.future_camera.emplace_back(0.25 * id, 1.6, 6.0 - 0.625 * i);
+      person.future_ego.emplace_back(-0.25 * id, 6.0 - 0.625 * i);
+    }
+    if (id == 2) {
+      person.visible_pixels = 1234;
+      person.bbox = Eigen::Vector4d(300.25, 100.5, 340.75, 260.0);
+    }
+    r.people->push_back(person);
+  }
   r.depth = "episodes/u/000007_depth_stereo_mm.png";
   r.depth_scale = 0.001;
   r.left = "episodes/u/000007_left.png";
@@ -102,6 +125,7 @@ TEST(FrameRecord, RoundTripsThroughJson) {
   EXPECT_EQ(read.files, original.files);
   EXPECT_TRUE(read.world_from_camera.isApprox(original.world_from_camera, 0.0));
   EXPECT_EQ(read.future_ego, original.future_ego);
+  EXPECT_EQ(read.people, original.people);
   EXPECT_TRUE(read.IsIndoor());
 }
 
@@ -209,6 +233,40 @@ TEST(FrameRecord, RefusesPlausibleFuturesThatContradictThemselves) {
         p["futures"][2]["weight"] = 0.0;
       },
       "skip a number");
+}
+
+TEST(FrameRecord, RefusesACrowdThatContradictsItself) {
+  const auto refused = [](const std::function<void(nlohmann::json&)>& spoil, const std::string& expected) {
+    nlohmann::json j = CorpusLikeRecord().ToJson();
+    spoil(j);
+    try {
+      FrameRecord::FromJson(j, "m.jsonl:5", "/data");
+      ADD_FAILURE() << "accepted: " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("m.jsonl:5"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  refused([](nlohmann::json& j) { j["people"][3]["id"] = 2; }, "id 2 appears twice");
+  refused([](nlohmann::json& j) { j["people"][0]["id"] = 0; }, "an integer from 1");
+  refused([](nlohmann::json& j) { j["people"][0]["id"] = 1.5; }, "an integer from 1");
+  refused([](nlohmann::json& j) { j["people"][1]["future_ego"].erase(0); }, "30 points");
+  refused([](nlohmann::json& j) { j["people"][1]["position_world"] = {1.0, 2.0}; }, "position_world");
+  refused([](nlohmann::json& j) { j["people"][1]["velocity_camera"][0] = nullptr; }, "wrong type");
+  refused([](nlohmann::json& j) { j["people"][1]["height_m"] = -1.7; }, "height");
+  refused([](nlohmann::json& j) { j["people"][1]["bbox"] = {340.0, 100.0, 300.0, 260.0}; }, "u_min");
+  refused([](nlohmann::json& j) { j["people"][1]["bbox"] = {300.0, 100.0, 700.0, 260.0}; }, "leaves the image");
+  refused([](nlohmann::json& j) { j["people"][1]["visible_pixels"] = 640 * 480 + 1; }, "more visible pixels");
+  refused([](nlohmann::json& j) { j["people"].erase(4); }, "crowd says 5");
+  refused([](nlohmann::json& j) { j["people"] = nlohmann::json::array({1}); }, "person that is not an object");
+  refused([](nlohmann::json& j) { j["people"] = 7; }, "array of people");
+  refused(
+      [](nlohmann::json& j) {
+        const nlohmann::json person = j["people"][0];
+        j["people"] = nlohmann::json::array();
+        for (int i = 0; i < 300; ++i) j["people"].push_back(person);
+      },
+      "more than 256");
 }
 
 TEST(FrameRecord, TheReaderStreamsEveryManifestAndNamesTheBadLine) {

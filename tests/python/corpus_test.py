@@ -114,6 +114,26 @@ def test_the_dataset_docs_snippets_run_on_every_frame(tiny, null_stereo_corpus):
             assert namespace["count"] == len(records(root))
 
 
+def test_the_crowd_reads_as_arrays_in_the_records_frames(tiny):
+    seen = 0
+    for frame in Corpus(tiny):
+        people = frame.people
+        assert people is not None, frame.key
+        count = frame.record["crowd"]
+        assert people["id"].shape == (count,) and people["future_world"].shape == (count, 30, 3)
+        assert people["future_ego"].shape == (count, 30, 2) and people["bbox"].shape == (count, 4)
+        # The camera-frame points are the world points seen from the frame's camera.
+        camera_from_world = numpy.linalg.inv(frame.world_from_camera)
+        world = people["position_world"]
+        camera = world @ camera_from_world[:3, :3].T + camera_from_world[:3, 3]
+        numpy.testing.assert_allclose(camera, people["position_camera"], atol=2e-3)
+        visible = people["visible_pixels"] > 0
+        assert numpy.all(numpy.isfinite(people["bbox"][visible])) and numpy.all(numpy.isnan(people["bbox"][~visible]))
+        assert numpy.all(people["bbox"][visible, 0] <= people["bbox"][visible, 2])
+        seen += int(visible.sum())
+    assert seen > 0, "nobody is in view in the tiny corpus"
+
+
 def test_plausible_futures_read_as_arrays_with_the_true_future_among_them(tiny):
     for frame in Corpus(tiny):
         futures = frame.plausible_futures

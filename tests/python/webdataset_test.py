@@ -16,8 +16,10 @@ def assert_same_sample(a: dict, b: dict, key: str):
     assert set(a) == set(b), key
     for name, value in a.items():
         if isinstance(value, numpy.ndarray):
-            assert value.dtype == b[name].dtype and numpy.array_equal(value, b[name]), f"{key} {name}"
-        elif isinstance(value, dict) and name != "record":  # the plausible futures: arrays by name
+            # NaN marks what is absent (the boxes of people out of view): equal where both are NaN.
+            assert value.dtype == b[name].dtype and numpy.array_equal(
+                value, b[name], equal_nan=value.dtype.kind == "f"), f"{key} {name}"
+        elif isinstance(value, dict) and name != "record":  # the plausible futures and the crowd: arrays by name
             assert_same_sample(value, b[name], f"{key} {name}")
         else:
             assert value == b[name], f"{key} {name}"

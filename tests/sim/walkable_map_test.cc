@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "scenes/scene_io.h"
 #include "tests/test_utility/synthetic_scenes.h"
+#include "tests/test_utility/test_utility.h"
+#include "tests/test_utility/two_storey_house.h"
 
 namespace futureloc::sim {
 namespace {
@@ -29,6 +32,33 @@ TEST(WalkableMap, KeepsARadiusFromObstaclesAndEdges) {
   const double expected = 19.4 * 19.4 - 2.6 * 2.6;
   EXPECT_NEAR(map.WalkableArea(), expected, 1.5);
   EXPECT_GT(map.bullet_checks(), 100u) << "the boundary band was settled by Bullet";
+}
+
+// The house's bedroom (x in [0, 5], z in [0, 4]) is closed by a door: with
+// door leaves left out (the default) it joins the living room; with doors
+// kept (an empty pattern) it is a component of its own. The walkers stay on
+// the ground floor, indoors.
+TEST(WalkableMap, OpenDoorsJoinTheRoomsBehindThem) {
+  const auto path = ::futureloc::testing::ScratchDir() / "house.gltf";
+  ::futureloc::testing::WriteTwoStoreyHouse(path);
+  const auto components = [&](const std::string& door_pattern) {
+    scenes::LoadOptions options;
+    options.environment = scenes::Environment::kIndoor;
+    options.door_pattern = door_pattern;
+    const scenes::Scene scene = scenes::LoadScene(path, options);
+    const CollisionWorld world(scene);
+    const WalkableMap map(scene, world);
+    EXPECT_NEAR(map.GroundHeight({-2.0, 1.0}), 0.15, 1e-3);
+    EXPECT_FALSE(map.IsWalkable({-10.0, -10.0})) << "the terrain outside is not the indoor scene's ground";
+    return std::pair(map.Component({-2.0, 1.0}), map.Component({2.5, 2.0}));
+  };
+  const auto [living_open, bedroom_open] = components(scenes::kDefaultDoorPattern);
+  EXPECT_GE(living_open, 0);
+  EXPECT_EQ(living_open, bedroom_open);
+  const auto [living_closed, bedroom_closed] = components("");
+  EXPECT_GE(living_closed, 0);
+  EXPECT_GE(bedroom_closed, 0);
+  EXPECT_NE(living_closed, bedroom_closed);
 }
 
 TEST(WalkableMap, WalledOffRegionsAreSeparateComponents) {

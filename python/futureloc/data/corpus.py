@@ -122,6 +122,29 @@ class Frame:
         }
 
     @property
+    def people(self) -> Optional[dict]:
+        """The crowd at this frame (docs/dataset.md, "The crowd"), or None for a record without it: "id" (P,)
+        int64 (labels_instance 32768 + id), "height_m" (P,), "position_world", "velocity_world",
+        "position_camera", "velocity_camera" (P, 3), "position_ego", "velocity_ego" (P, 2), "future_world",
+        "future_camera" (P, 30, 3), "future_ego" (P, 30, 2) float64, "visible_pixels" (P,) int64, and "bbox"
+        (P, 4) float64 (u_min, v_min, u_max, v_max; NaN for people not in view)."""
+        value = self.record.get("people")
+        if value is None:
+            return None
+        count = len(value)
+        out = {"id": numpy.asarray([p["id"] for p in value], dtype=numpy.int64).reshape(count),
+               "height_m": numpy.asarray([p["height_m"] for p in value], dtype=numpy.float64).reshape(count),
+               "visible_pixels": numpy.asarray([p["visible_pixels"] for p in value], dtype=numpy.int64).reshape(count),
+               "bbox": numpy.asarray([p.get("bbox", [numpy.nan] * 4) for p in value],
+                                     dtype=numpy.float64).reshape(count, 4)}
+        for key, width in (("position_world", 3), ("velocity_world", 3), ("position_camera", 3),
+                           ("velocity_camera", 3), ("position_ego", 2), ("velocity_ego", 2)):
+            out[key] = numpy.asarray([p[key] for p in value], dtype=numpy.float64).reshape(count, width)
+        for key, width in (("future_world", 3), ("future_camera", 3), ("future_ego", 2)):
+            out[key] = numpy.asarray([p[key] for p in value], dtype=numpy.float64).reshape(count, -1, width)
+        return out
+
+    @property
     def gaze_pitch_deg(self) -> float:
         return float(self.record["gaze_pitch_deg"])
 
@@ -206,7 +229,7 @@ class Frame:
             "future_ego": self.future_ego, "future_camera": self.future_camera, "future_world": self.future_world,
             "K": self.K, "world_from_camera": self.world_from_camera, "gaze_pitch_deg": self.gaze_pitch_deg,
             "has_stereo_plane": self.has_stereo_plane, "plausible_futures": self.plausible_futures,
-            "record": self.record,
+            "people": self.people, "record": self.record,
         }
 
 

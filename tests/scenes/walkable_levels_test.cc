@@ -1,0 +1,175 @@
+// Levels of a building the tests write themselves (a two-storey house as a
+// BIM tool exports it, tests/test_utility/two_storey_house.h): every floor
+// found with its area, the stairs joining the storeys, the indoor default
+// walking the house's ground floor rather than the terrain around it, and
+// door leaves left out as open.
+#include "scenes/walkable_levels.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "scenes/ground_grid.h"
+#include "scenes/scene_io.h"
+#include "scenes/scene_summary.h"
+#include "tests/test_utility/test_utility.h"
+#include "tests/test_utility/two_storey_house.h"
+
+namespace futureloc::scenes {
+namespace {
+
+Scene LoadHouse(const testing::HouseOptions& house, Environment environment,
+                const std::string& door_pattern = kDefaultDoorPattern) {
+  const auto path = testing::ScratchDir() / "house.gltf";
+  testing::WriteTwoStoreyHouse(path, house);
+  LoadOptions options;
+  options.environment = environment;
+  options.door_pattern = door_pattern;
+  return LoadScene(path, options);
+}
+
+// The level nearest to `height`.
+const WalkableLevel& LevelAt(const WalkableLevels& levels, double height) {
+  EXPECT_FALSE(levels.levels.empty());
+  return *std::min_element(levels.levels.begin(), levels.levels.end(), [&](const auto& a, const auto& b) {
+    return std::abs(a.height_m - height) < std::abs(b.height_m - height);
+  });
+}
+
+size_t LevelIndex(const WalkableLevels& levels, double height) {
+  return static_cast<size_t>(&LevelAt(levels, height) - levels.levels.data());
+}
+
+TEST(WalkableLevels, EveryFloorOfTheHouseIsALevelWithItsArea) {
+  const Scene scene = LoadHouse({}, Environment::kIndoor);
+  const WalkableLevels levels = FindWalkableLevels(scene);
+  // Terrain, ground floor, first floor, roof; lowest first.
+  ASSERT_EQ(levels.levels.size(), 4u);
+  EXPECT_TRUE(std::is_sorted(levels.levels.begin(), levels.levels.end(),
+                             [](const auto& a, const auto& b) { return a.height_m < b.height_m; }));
+  const double heights[] = {0.0, 0.15, 3.0, 6.0};
+  for (size_t k = 0; k < 4; ++k) EXPECT_NEAR(levels.levels[k].height_m, heights[k], 0.01) << k;
+  // Areas to a cell's rim (0.1 m cells): the terrain plate, the house's 80 m^2
+  // and the first floor without its 4.3 x 1.2 m stairwell.
+  EXPECT_NEAR(levels.levels[0].area_m2, 900.0, 900.0 * 0.02);
+  EXPECT_NEAR(levels.levels[1].area_m2, 80.0, 80.0 * 0.03);
+  EXPECT_NEAR(levels.levels[2].area_m2, 80.0 - 4.32 * 1.2, 80.0 * 0.03);
+  EXPECT_NEAR(levels.levels[3].area_m2, 80.0, 80.0 * 0.03);
+  // Floors are covered, terrain and roof are open to the sky.
+  EXPECT_LT(levels.levels[0].covered_share, 0.15);
+  EXPECT_GT(levels.levels[1].covered_share, 0.95);
+  EXPECT_GT(levels.levels[2].covered_share, 0.95);
+  EXPECT_EQ(levels.levels[3].covered_share, 0.0);
+}
+
+TEST(WalkableLevels, StairsJoinTheStoreysAndNothingJoinsTheRoof) {
+  const WalkableLevels with = FindWalkableLevels(LoadHouse({}, Environment::kIndoor));
+  const size_t ground = LevelIndex(with, 0.15), first = LevelIndex(with, 3.0), roof = LevelIndex(with, 6.0);
+  EXPECT_TRUE(with.Joined(ground, first));
+  EXPECT_FALSE(with.Joined(first, roof));
+  // A 0.15 m step up from the terrain is walkable too.
+  EXPECT_TRUE(with.Joined(LevelIndex(with, 0.0), ground));
+
+  testing::HouseOptions no_stairs;
+  no_stairs.stairs = false;
+  const WalkableLevels without = FindWalkableLevels(LoadHouse(no_stairs, Environment::kIndoor));
+  EXPECT_FALSE(without.Joined(LevelIndex(without, 0.15), LevelIndex(without, 3.0)));
+
+  // Risers higher than the step height do not join.
+  WalkableLevelOptions short_steps;
+  short_steps.step_height_m = 0.15;
+  const WalkableLevels strict = FindWalkableLevels(LoadHouse({}, Environment::kIndoor), short_steps);
+  EXPECT_FALSE(strict.Joined(LevelIndex(strict, 0.15), LevelIndex(strict, 3.0)));
+}
+
+TEST(WalkableLevels, AnIndoorSceneWalksItsBuildingNotTheTerrain) {
+  // Indoor: the house's ground floor (80 m^2), not the 900 m^2 terrain.
+  const GroundGrid indoor = RasterizeGround(LoadHouse({}, Environment::kIndoor));
+  EXPECT_NEAR(indoor.GroundArea(), 80.0, 80.0 * 0.03);
+  EXPECT_TRUE(std::isnan(indoor.ground_height[0])) << "no ground at the terrain's corner";
+  int c = 0, r = 0;
+  ASSERT_TRUE(indoor.CellOf(-2.0f, 1.0f, c, r));
+  EXPECT_NEAR(indoor.ground_height[indoor.Index(c, r)], 0.15, 1e-3);
+  // Outdoor (and indoor scenes with no covered level): the lowest large level, the terrain.
+  const GroundGrid outdoor = RasterizeGround(LoadHouse({}, Environment::kOutdoor));
+  EXPECT_GT(outdoor.GroundArea(), 850.0);
+}
+
+TEST(WalkableLevels, ANamedLevelIsWalkedInsteadOfTheAutomaticChoice) {
+  const auto path = testing::ScratchDir() / "house.gltf";
+  testing::WriteTwoStoreyHouse(path);
+  LoadOptions options;
+  options.environment = Environment::kIndoor;
+  options.walk_level = 2;  // terrain, ground floor, first floor, roof
+  const GroundGrid first = RasterizeGround(LoadScene(path, options));
+  EXPECT_NEAR(first.GroundArea(), 80.0 - 4.32 * 1.2, 80.0 * 0.03);
+  int c = 0, r = 0;
+  ASSERT_TRUE(first.CellOf(-2.0f, 1.0f, c, r));
+  EXPECT_NEAR(first.ground_height[first.Index(c, r)], 3.0, 1e-3);
+  ASSERT_TRUE(first.CellOf(-2.0f, -3.3f, c, r));
+  EXPECT_TRUE(std::isnan(first.ground_height[first.Index(c, r)])) << "the stairwell has no floor";
+  // Outdoors too: the roof.
+  options.environment = Environment::kOutdoor;
+  options.walk_level = 3;
+  const GroundGrid roof = RasterizeGround(LoadScene(path, options));
+  ASSERT_TRUE(roof.CellOf(0.0f, 0.0f, c, r));
+  EXPECT_NEAR(roof.ground_height[roof.Index(c, r)], 6.0, 1e-3);
+  // A level that does not exist is refused, naming the file and the levels there are.
+  options.walk_level = 4;
+  try {
+    LoadScene(path, options);
+    ADD_FAILURE() << "level 4 of 4 accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("has 4 walkable levels at 0.00 m, 0.15 m, 3.00 m, 6.00 m"), std::string::npos) << message;
+  }
+  options.walk_level = 1;
+  options.ground_pattern = "slab";
+  EXPECT_THROW(LoadScene(path, options), InputError);
+}
+
+TEST(WalkableLevels, DoorLeavesAreLeftOutUnlessThePatternIsEmpty) {
+  const auto has = [](const Scene& scene, const std::string& name) {
+    return std::any_of(scene.meshes.begin(), scene.meshes.end(), [&](const Mesh& m) { return m.name == name; });
+  };
+  const Scene open = LoadHouse({}, Environment::kIndoor);
+  EXPECT_FALSE(has(open, "Door_Front"));
+  EXPECT_FALSE(has(open, "Door_Bedroom"));
+  EXPECT_TRUE(has(open, "Walls_Level0"));
+  const Scene closed = LoadHouse({}, Environment::kIndoor, "");
+  EXPECT_TRUE(has(closed, "Door_Front"));
+  EXPECT_TRUE(has(closed, "Door_Bedroom"));
+  // A pattern that takes every mesh, or that does not parse, is refused in one line.
+  EXPECT_THROW(LoadHouse({}, Environment::kIndoor, "."), InputError);
+  EXPECT_THROW(LoadHouse({}, Environment::kIndoor, "(door"), InputError);
+}
+
+TEST(WalkableLevels, SceneInfoReportsEveryLevel) {
+  const Scene scene = LoadHouse({}, Environment::kIndoor);
+  const WalkableLevels levels = FindWalkableLevels(scene);
+  const nlohmann::ordered_json info = SceneSummaryJson(scene, RasterizeGround(scene), "house.gltf", 0.1, {}, &levels);
+  ASSERT_EQ(info["levels"].size(), 4u);
+  EXPECT_NEAR(info["levels"][1]["area_m2"].get<double>(), 80.0, 80.0 * 0.03);
+  EXPECT_TRUE(info["levels"][1]["walked"].get<bool>());
+  EXPECT_FALSE(info["levels"][0]["walked"].get<bool>());
+  EXPECT_EQ(info["levels"][1]["component"], info["levels"][2]["component"]);
+  const std::string text = SceneSummaryText(scene, RasterizeGround(scene), "house.gltf", 0.1, {}, &levels);
+  EXPECT_NE(text.find("levels:      4"), std::string::npos) << text;
+}
+
+TEST(WalkableLevels, BadOptionsAreRefused) {
+  WalkableLevelOptions options;
+  options.step_height_m = -1.0;
+  EXPECT_THROW(options.Check(), InputError);
+  options = {};
+  options.max_slope_deg = std::nan("");
+  EXPECT_THROW(options.Check(), InputError);
+  options = {};
+  options.cover_min_m = 9.0;
+  EXPECT_THROW(options.Check(), InputError);
+}
+
+}  // namespace
+}  // namespace futureloc::scenes
