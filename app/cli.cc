@@ -83,11 +83,10 @@ void AddLoadFlags(CLI::App* command, LoadFlags& flags) {
   command->add_option("--ground-pattern", flags.ground_pattern,
                       "regex (case-insensitive) on node, mesh or material names that marks walkable ground; "
                       "default: detect large near-horizontal surfaces at the lowest level");
-  command
-      ->add_option("--door-pattern", flags.door_pattern,
-                   "regex (case-insensitive) on node paths, mesh or material names that marks door leaves, left "
-                   "out as if open; '' keeps doors closed")
-      ->capture_default_str();
+  command->add_option_function<std::string>(
+      "--door-pattern", [&flags](const std::string& pattern) { flags.door_pattern = pattern; },
+      "regex (case-insensitive) on node, ancestor, mesh or material names that marks door leaves, left out as if "
+      "open; '' keeps doors closed (default: door leaves indoors, none outdoors; docs/scenes.md)");
   command
       ->add_option("--level", flags.level,
                    "walk this level of an external mesh (its index in `scene info`'s levels, lowest first) instead "

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,7 @@ struct LoadFlags {
   double unit_scale = 1.0;
   std::string up = "y";
   std::string ground_pattern;
-  std::string door_pattern = scenes::kDefaultDoorPattern;
+  std::optional<std::string> door_pattern;  // unset: scenes::LoadOptions' default for the environment
   int level = -1;  // scenes::LoadOptions::walk_level
   bool indoor = false;
   bool outdoor = false;

@@ -101,7 +101,8 @@ struct StressExternalFlags {
   std::string up = "y";
   double unit_scale = 1.0;
   std::string ground_pattern;
-  std::string door_pattern = scenes::kDefaultDoorPattern;
+  std::optional<std::string> door_pattern;  // unset: the default for the environment
+  int level = -1;
   bool indoor = false, outdoor = false;
 };
 
@@ -113,13 +114,16 @@ std::vector<corpus::ExternalScene> StressExternalScenes(const StressExternalFlag
   if (f.files.empty()) return scenes;
   if (f.indoor == f.outdoor) throw UsageError("--external needs --indoor or --outdoor (one of them)");
   nlohmann::json list = nlohmann::json::array();
-  for (const std::string& file : f.files)
-    list.push_back({{"file", file},
-                    {"environment", f.indoor ? "indoor" : "outdoor"},
-                    {"up", f.up},
-                    {"unit_scale", f.unit_scale},
-                    {"ground_pattern", f.ground_pattern},
-                    {"door_pattern", f.door_pattern}});
+  for (const std::string& file : f.files) {
+    nlohmann::json entry = {{"file", file},
+                            {"environment", f.indoor ? "indoor" : "outdoor"},
+                            {"up", f.up},
+                            {"unit_scale", f.unit_scale},
+                            {"ground_pattern", f.ground_pattern}};
+    if (f.door_pattern) entry["door_pattern"] = *f.door_pattern;
+    if (f.level >= 0) entry["level"] = f.level;
+    list.push_back(std::move(entry));
+  }
   try {
     for (const corpus::ExternalScene& scene :
          corpus::CorpusConfigFromJson({{"external_scenes", list}}, "--external", base).external_scenes)
@@ -206,11 +210,12 @@ void RegisterEvalCommands(CLI::App& app, Action& action) {
       ->capture_default_str();
   stress->add_option("--ground-pattern", external->ground_pattern,
                      "--external files' ground: regex on node, mesh or material names (default: detected)");
-  stress
-      ->add_option("--door-pattern", external->door_pattern,
-                   "--external files' door leaves, left out as if open: regex on node paths, mesh or material "
-                   "names; '' keeps doors closed")
-      ->capture_default_str();
+  stress->add_option_function<std::string>(
+      "--door-pattern", [external](const std::string& pattern) { external->door_pattern = pattern; },
+      "--external files' door leaves, left out as if open: regex on node, ancestor, mesh or material names; '' "
+      "keeps doors closed (default: door leaves indoors, none outdoors)");
+  stress->add_option("--level", external->level, "--external files' walkable level to walk (scene info's index)")
+      ->check(CLI::Range(0, 10000));
   stress->add_flag("--indoor", external->indoor, "--external files are indoor scenes");
   stress->add_flag("--outdoor", external->outdoor, "--external files are outdoor scenes");
   stress->callback([s, stress_model, stress_output, stress_families, external, &action] {

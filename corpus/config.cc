@@ -200,12 +200,13 @@ ExternalScene ExternalSceneFromJson(const nlohmann::json& value, const std::stri
       fail("ground_pattern", fmt::format("'{}' is not a valid regular expression", scene.ground_pattern));
     }
   }
-  scene.door_pattern = text("door_pattern").value_or(scenes::kDefaultDoorPattern);
-  if (!scene.door_pattern.empty()) {
+  scene.door_pattern = text("door_pattern");
+  if (scene.door_pattern && !scene.door_pattern->empty()) {
+    if (scene.door_pattern->size() > 1000) fail("door_pattern", "is longer than 1000 characters");
     try {
-      std::regex(scene.door_pattern, std::regex::ECMAScript | std::regex::icase);
+      std::regex(*scene.door_pattern, std::regex::ECMAScript | std::regex::icase);
     } catch (const std::regex_error&) {
-      fail("door_pattern", fmt::format("'{}' is not a valid regular expression", scene.door_pattern));
+      fail("door_pattern", fmt::format("'{}' is not a valid regular expression", *scene.door_pattern));
     }
   }
   if (value.contains("level")) {
@@ -285,10 +286,10 @@ nlohmann::json ExternalSceneToJson(const ExternalScene& scene) {
                         {"up", scene.up},
                         {"unit_scale", scene.unit_scale},
                         {"ground_pattern", scene.ground_pattern},
-                        {"door_pattern", scene.door_pattern},
                         {"environment", scene.environment},
                         {"weight", scene.weight},
                         {"xxh3", scene.xxh3}};
+  if (scene.door_pattern) out["door_pattern"] = *scene.door_pattern;
   if (scene.level >= 0) out["level"] = scene.level;
   if (!scene.destinations.empty()) {
     out["destinations"] = scene.destinations.generic_string();
@@ -517,10 +518,10 @@ nlohmann::json CorpusConfigSchema() {
             {"description", "regex on node, mesh and material names marking the walkable ground; empty: detected"}}},
           {"door_pattern",
            {{"type", "string"},
-            {"default", scenes::kDefaultDoorPattern},
+            {"maxLength", 1000},
             {"description",
-             "regex on node paths, mesh and material names marking door leaves, left out as if open; "
-             "empty: doors stay closed"}}},
+             "regex on node, ancestor, mesh and material names marking door leaves, left out as if "
+             "open; empty: doors stay closed; default: door leaves indoors, none outdoors"}}},
           {"level",
            {{"type", "integer"},
             {"minimum", 0},

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,7 @@ struct ExternalScene {
   std::string ground_pattern;          // regex on node, mesh and material names; empty: detect the ground
   // Regex on node paths, mesh and material names: door leaves, left out as if
   // open (scenes::LoadOptions::door_pattern); empty: doors stay as modelled.
-  std::string door_pattern = scenes::kDefaultDoorPattern;
+  std::optional<std::string> door_pattern;  // unset: door leaves indoors, none outdoors
   // The walkable level to walk (scenes::LoadOptions::walk_level); -1: automatic.
   int level = -1;
   std::string environment;             // "indoor" or "outdoor" (the records' environment, the splits' mix)

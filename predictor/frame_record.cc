@@ -218,6 +218,7 @@ class RecordReader {
   // `points` points in all three frames, a box with its corners in order.
   std::vector<RecordPerson> People(const nlohmann::json& value, size_t points) const {
     const char* key = "people";
+    if (points == 0) throw InputError(source_, fmt::format("{} needs a future_world to match", key));
     if (!value.is_array()) throw InputError(source_, fmt::format("{} must be an array of people", key));
     if (value.size() > kMaxPeople)
       throw InputError(source_, fmt::format("{} holds {} people, more than {}", key, value.size(), kMaxPeople));
@@ -226,11 +227,13 @@ class RecordReader {
       if (!entry.is_object()) throw InputError(source_, fmt::format("{} holds a person that is not an object", key));
       RecordPerson person;
       const nlohmann::json& id = entry.at("id");
-      if (!id.is_number_integer() || id.get<int64_t>() < 1 || id.get<int64_t>() > (1 << 20))
-        throw InputError(source_, fmt::format("{}: an id that is not an integer from 1", key));
+      // Ids name instances in 16-bit labels_instance (32768 + id).
+      if (!id.is_number_integer() || id.get<int64_t>() < 1 || id.get<int64_t>() > 32767)
+        throw InputError(source_, fmt::format("{}: an id that is not an integer from 1 to 32767", key));
       person.id = static_cast<int>(id.get<int64_t>());
-      for (const RecordPerson& other : people)
-        if (other.id == person.id) throw InputError(source_, fmt::format("{}: id {} appears twice", key, person.id));
+      if (!people.empty() && person.id <= people.back().id)
+        throw InputError(source_, fmt::format("{}: id {} after id {} (ids are distinct, in increasing order)", key,
+                                              person.id, people.back().id));
       person.height_m = Finite(entry.at("height_m"), "people height_m");
       if (person.height_m <= 0.0 || person.height_m > 3.0)
         throw InputError(source_, fmt::format("{}: a height outside (0, 3] m", key));
@@ -248,8 +251,13 @@ class RecordReader {
         throw InputError(source_, fmt::format("{}: every future needs {} points in world, camera and ego, as "
                                               "future_world has",
                                               key, points));
-      person.visible_pixels = entry.at("visible_pixels").get<uint64_t>();
+      const nlohmann::json& pixels = entry.at("visible_pixels");
+      if (!pixels.is_number_integer() || (!pixels.is_number_unsigned() && pixels.get<int64_t>() < 0))
+        throw InputError(source_, fmt::format("{}: visible_pixels must be a count (an integer from 0)", key));
+      person.visible_pixels = pixels.get<uint64_t>();
       if (const auto it = entry.find("bbox"); it != entry.end()) {
+        if (person.visible_pixels == 0)
+          throw InputError(source_, fmt::format("{}: person {} has a bbox but no visible pixels", key, person.id));
         const Eigen::Vector4d box = Vector<4>(*it, "people bbox");
         if (box[0] > box[2] || box[1] > box[3])
           throw InputError(source_, fmt::format("{}: a bbox must be [u_min, v_min, u_max, v_max]", key));

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <regex>
 #include <sstream>
 
@@ -199,7 +200,11 @@ struct ImportedMesh {
   Mesh mesh;
   bool own_name = false;  // the name said label:instance:name
   std::string node_name, material_name;
-  std::string node_path;  // the node's ancestors' names and its own, '/'-separated
+  // The node's name and its ancestors' up to four, the root left out (some
+  // importers name it after the file): what the door pattern is matched
+  // against, name by name (each at most assimp's 1024 characters, so that
+  // std::regex's recursion stays shallow).
+  std::vector<std::string> node_names;
 };
 
 Eigen::Vector3f ToWorld(const aiVector3D& v, const LoadOptions& options) {
@@ -250,14 +255,15 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
       throw InputError(source,
                        "no detectable ground: the mesh has no upward-facing near-horizontal surface "
                        "(check --up, or name the ground with --ground-pattern)");
-    // An indoor scene walks its building's floor: the lowest level with
-    // something above most of it (a storey, a roof) and a tenth of the
-    // covered levels' area, so that the terrain a house stands on is not
-    // taken for its ground floor. Only that level's triangles become ground:
-    // a rug or a low platform on it stays an obstacle the ground grid's step
-    // rule lets people walk over, and the terrain at a door step's height is
-    // not the floor. Scenes without such a level (an interior without
-    // ceilings) and outdoor scenes take the rule below.
+    // An indoor scene walks its building's floor: the lowest level with a
+    // tenth of all covered floor area (something above it: a storey, a
+    // roof), so that the terrain a house stands on is not taken for its
+    // ground floor. Only that level's covered triangles become ground (a rug
+    // within 5 cm of the floor is part of it; a platform higher than that
+    // stays an obstacle, which the ground grid's step rule lets people walk
+    // over), so the terrain at a door step's height is not the floor. Scenes
+    // without covered floor (an interior without ceilings) and outdoor
+    // scenes take the rule below.
     // A level named by the options (LoadOptions::walk_level) is walked whatever the environment.
     if (options.environment == Environment::kIndoor || options.walk_level >= 0) {
       std::vector<const Mesh*> all;
@@ -278,16 +284,27 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
         }
         chosen = static_cast<size_t>(options.walk_level);
       } else {
-        double covered_area = 0.0;
-        for (const WalkableLevel& level : levels.levels)
-          if (level.covered_share >= 0.5) covered_area += level.area_m2;
+        // By the area of covered triangles, not a level's share: a floor
+        // within a few centimetres of the terrain around it is one level
+        // with it, mostly uncovered, and its covered triangles are still the
+        // building's floor.
+        std::vector<double> covered_area(levels.levels.size(), 0.0);
+        for_each_up([&](size_t m, size_t t, double area, float) {
+          const int on = levels.triangle_level[m][t];
+          if (on >= 0 && levels.triangle_covered[m][t]) covered_area[static_cast<size_t>(on)] += area;
+        });
+        const double total = std::accumulate(covered_area.begin(), covered_area.end(), 0.0);
+        const double enough = std::max(level_options.min_level_area_m2, 0.10 * total);
         for (size_t k = 0; k < levels.levels.size() && !chosen; ++k)
-          if (levels.levels[k].covered_share >= 0.5 && levels.levels[k].area_m2 >= 0.10 * covered_area) chosen = k;
+          if (covered_area[k] >= enough) chosen = k;
       }
       if (chosen) {
+        // A named level is walked whole; the automatic choice walks its covered part.
+        const bool whole = options.walk_level >= 0;
         for (size_t m = 0; m < meshes.size(); ++m) is_ground[m].assign(meshes[m].mesh.triangle_count(), 0);
         for_each_up([&](size_t m, size_t t, double, float) {
-          if (levels.triangle_level[m][t] == static_cast<int>(*chosen)) is_ground[m][t] = 1;
+          if (levels.triangle_level[m][t] == static_cast<int>(*chosen) && (whole || levels.triangle_covered[m][t]))
+            is_ground[m][t] = 1;
         });
         SplitGround(meshes, is_ground, scene, next_instance);
         return;
@@ -407,14 +424,16 @@ std::vector<ImportedMesh> WalkSceneGraph(const aiScene& ai_scene, const LoadOpti
   const aiScene* ai = &ai_scene;
   std::vector<ImportedMesh> meshes;
   struct Pending {
-    const aiNode* node;
+    const aiNode* node = nullptr;
     aiMatrix4x4 world_from_node;
-    std::string path;
+    std::vector<std::string> names;  // ImportedMesh::node_names
   };
-  std::vector<Pending> stack = {{ai->mRootNode, ai->mRootNode->mTransformation, ai->mRootNode->mName.C_Str()}};
+  std::vector<Pending> stack(1);
+  stack[0].node = ai->mRootNode;
+  stack[0].world_from_node = ai->mRootNode->mTransformation;
   size_t visited = 0;
   while (!stack.empty()) {
-    const Pending top = stack.back();
+    const Pending top = std::move(stack.back());
     stack.pop_back();
     if (++visited > 10'000'000) throw InputError(source, "the scene graph is too large or cyclic");
     const aiNode* node = top.node;
@@ -436,7 +455,7 @@ std::vector<ImportedMesh> WalkSceneGraph(const aiScene& ai_scene, const LoadOpti
         throw InputError(source, "a mesh refers to a material that does not exist");
       ImportedMesh im;
       im.node_name = node_name;
-      im.node_path = top.path;
+      im.node_names = top.names;
       im.material_name = materials.name(am->mMaterialIndex);
       const std::string mesh_name = am->mName.C_Str();
       // OBJ importers name a group's further per-material meshes after the
@@ -482,9 +501,14 @@ std::vector<ImportedMesh> WalkSceneGraph(const aiScene& ai_scene, const LoadOpti
     }
     // Push in reverse so that children are visited in file order.
     for (unsigned c = node->mNumChildren; c-- > 0;)
-      if (node->mChildren[c])
-        stack.push_back({node->mChildren[c], top.world_from_node * node->mChildren[c]->mTransformation,
-                         top.path + "/" + node->mChildren[c]->mName.C_Str()});
+      if (node->mChildren[c]) {
+        Pending child;
+        child.node = node->mChildren[c];
+        child.world_from_node = top.world_from_node * node->mChildren[c]->mTransformation;
+        child.names.assign(top.names.size() < 5 ? top.names.begin() : top.names.begin() + 1, top.names.end());
+        child.names.emplace_back(node->mChildren[c]->mName.C_Str());
+        stack.push_back(std::move(child));
+      }
   }
   return meshes;
 }
@@ -494,11 +518,14 @@ std::vector<ImportedMesh> WalkSceneGraph(const aiScene& ai_scene, const LoadOpti
 // Door leaves of an external file (LoadOptions::door_pattern) leave the
 // scene, as if open.
 void OpenDoors(std::vector<ImportedMesh>& meshes, const LoadOptions& options, const std::string& source) {
-  if (options.door_pattern.empty()) return;
-  const std::regex pattern(options.door_pattern, std::regex::ECMAScript | std::regex::icase);
+  const std::string door_pattern = options.DoorPattern();
+  if (door_pattern.empty()) return;
+  const std::regex pattern(door_pattern, std::regex::ECMAScript | std::regex::icase);
   const auto is_door = [&](const ImportedMesh& im) {
-    return !im.own_name && (std::regex_search(im.node_path, pattern) || std::regex_search(im.mesh.name, pattern) ||
-                            std::regex_search(im.material_name, pattern));
+    if (im.own_name) return false;
+    const auto matches = [&](const std::string& name) { return std::regex_search(name, pattern); };
+    return std::any_of(im.node_names.begin(), im.node_names.end(), matches) || matches(im.mesh.name) ||
+           matches(im.material_name);
   };
   size_t opened = 0, triangles = 0;
   for (const ImportedMesh& im : meshes)
@@ -508,8 +535,8 @@ void OpenDoors(std::vector<ImportedMesh>& meshes, const LoadOptions& options, co
     }
   if (opened == 0) return;
   if (opened == meshes.size())
-    throw InputError(
-        source, fmt::format("every mesh matches the door pattern '{}' (set another, or none)", options.door_pattern));
+    throw InputError(source,
+                     fmt::format("every mesh matches the door pattern '{}' (set another, or none)", door_pattern));
   meshes.erase(std::remove_if(meshes.begin(), meshes.end(), is_door), meshes.end());
   LogInfo("{}: {} door meshes ({} triangles) left out as open doors (an empty door pattern keeps them)", source, opened,
           triangles);
@@ -529,6 +556,10 @@ void AdoptMeshes(std::vector<ImportedMesh>& meshes, const LoadOptions& options, 
     uint32_t next_instance = max_own_instance + 1;
     const bool has_own_ground = std::any_of(scene.meshes.begin(), scene.meshes.end(),
                                             [](const Mesh& m) { return m.label == PartLabel::kGround; });
+    if (has_own_ground && options.walk_level >= 0)
+      throw InputError(source,
+                       "the file carries futureloc's own ground labels: a level to walk applies to "
+                       "external meshes only");
     if (has_own_ground && options.ground_pattern.empty()) {
       for (ImportedMesh& im : meshes)
         if (!im.own_name) {
@@ -637,14 +668,21 @@ void LoadOptions::Check() const {
                        fmt::format("ground pattern '{}' is not a valid regular expression", ground_pattern));
     }
   }
-  if (!door_pattern.empty()) {
+  if (door_pattern && !door_pattern->empty()) {
+    if (door_pattern->size() > 1000)
+      throw InputError("load options", "the door pattern is longer than 1000 characters");
     try {
-      std::regex(door_pattern, std::regex::ECMAScript | std::regex::icase);
+      std::regex(*door_pattern, std::regex::ECMAScript | std::regex::icase);
     } catch (const std::regex_error& e) {
       throw InputError("load options",
-                       fmt::format("door pattern '{}' is not a valid regular expression", door_pattern));
+                       fmt::format("door pattern '{}' is not a valid regular expression", *door_pattern));
     }
   }
+}
+
+std::string LoadOptions::DoorPattern() const {
+  if (door_pattern) return *door_pattern;
+  return environment == Environment::kIndoor ? kDefaultDoorPattern : "";
 }
 
 void SaveScene(const Scene& scene, const fs::path& path) {
@@ -728,7 +766,7 @@ std::string ImportRequest(const std::string& request) {
   options.unit_scale = f.unit_scale;
   options.up = static_cast<UpAxis>(f.up);
   options.ground_pattern = f.ground_pattern;
-  options.door_pattern = f.door_pattern;
+  options.door_pattern = f.door_pattern;  // resolved by the caller: the pattern in force
   options.ground_max_slope_deg = f.ground_max_slope_deg;
   options.ground_level_tolerance_m = f.ground_level_tolerance_m;
   options.environment = static_cast<Environment>(f.environment);
@@ -768,7 +806,7 @@ Scene LoadScene(const fs::path& path, const LoadOptions& options) {
   request.path = fs::absolute(path).string();  // the server keeps the working directory it was forked in
   request.source = source;
   request.ground_pattern = options.ground_pattern;
-  request.door_pattern = options.door_pattern;
+  request.door_pattern = options.DoorPattern();
   request.unit_scale = options.unit_scale;
   request.ground_max_slope_deg = options.ground_max_slope_deg;
   request.ground_level_tolerance_m = options.ground_level_tolerance_m;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,15 +33,18 @@ struct LoadOptions {
   // ground automatically (upward surfaces within ground_max_slope_deg of
   // horizontal at the lowest level holding a large share of such area).
   std::string ground_pattern;
-  // ECMAScript regex matched (case-insensitively) against each mesh's node
-  // path (its ancestors' names and its own, joined by '/'), mesh and material
-  // names: matching meshes of an external file are door leaves, left out of
-  // the scene as if open, so that rooms behind closed doors are reachable
-  // and visible. Empty: doors stay as modelled. futureloc's own meshes are
-  // never touched. The default (kDefaultDoorPattern) takes "door" as a word
-  // or after "Ifc" (assimp names IFC nodes IfcDoor_<name>_<id>), and spares
-  // frames, linings, casings, handles and stops.
-  std::string door_pattern = kDefaultDoorPattern;
+  // ECMAScript regex matched (case-insensitively) against the names of each
+  // mesh's node and its ancestors (up to four, not the root, which some
+  // importers name after the file), its mesh and its material: matching
+  // meshes of an external file are door leaves, left out of the scene as if
+  // open, so that rooms behind closed doors are reachable and visible. ""
+  // keeps doors as modelled. Unset: kDefaultDoorPattern for an indoor scene,
+  // "" otherwise (a street's parked cars keep their doors). futureloc's own
+  // meshes are never touched. The default takes "door" as a word or after
+  // "Ifc" (assimp names IFC nodes IfcDoor_<name>_<id>), and spares frames,
+  // linings, casings, handles and stops.
+  std::optional<std::string> door_pattern;
+  std::string DoorPattern() const;  // the pattern in force
   // The walkable level to walk (its index in FindWalkableLevels' list,
   // lowest first; `scene info` lists them), instead of the automatic choice:
   // one storey of a building at a time. -1: automatic. Excludes

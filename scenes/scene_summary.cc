@@ -75,6 +75,7 @@ nlohmann::ordered_json SceneSummaryJson(const Scene& scene, const GroundGrid& gr
                       {"bounds_max", {level.bounds.max().x(), level.bounds.max().y()}}});
     }
     j["levels"] = list;
+    j["levels_cell_m"] = levels->cell_m;
   }
   return j;
 }
@@ -110,8 +111,10 @@ std::string SceneSummaryText(const Scene& scene, const GroundGrid& grid, const s
   }
   if (levels) {
     const std::vector<bool> walked = WalkedLevels(scene, *levels);
-    out += fmt::format("levels:      {} ({} joined sets; walkers walk those marked *)\n", levels->levels.size(),
-                       levels->components);
+    out += fmt::format(
+        "levels:      {} ({} joined sets; walkers walk those marked *){}\n", levels->levels.size(), levels->components,
+        levels->cell_m > 0.1 + 1e-9 ? fmt::format("; sampled at {:.2f} m cells for the scene's size", levels->cell_m)
+                                    : std::string());
     for (size_t k = 0; k < levels->levels.size(); ++k) {
       const WalkableLevel& level = levels->levels[k];
       out += fmt::format("  {} {:2}  height {:7.2f} m  {:9.1f} m^2  covered {:3.0f}%  joined set {}\n",

@@ -1,8 +1,9 @@
 #include "scenes/walkable_levels.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <map>
+#include <limits>
 #include <numeric>
 #include <tuple>
 
@@ -14,14 +15,21 @@ namespace futureloc::scenes {
 
 namespace {
 
-// The height field is capped at this many samples: a cell grows for larger
-// scenes (a square kilometre of terrain at 0.1 m would be a hundred million).
-constexpr double kMaxSamples = 4e6;
+// The rasterisation is capped at this many row steps, as the samples are at
+// WalkableLevelOptions::max_samples: the cell grows for larger scenes (a
+// square kilometre of terrain at 0.1 m would be a hundred million samples),
+// so memory and time stay bounded whatever the mesh.
+constexpr double kMaxRowSteps = 1e8;
+// Only samples of near-horizontal triangles chain into a level: a ramp's do
+// not (however gentle, chained neighbour to neighbour it would merge the
+// storeys it joins), nor a stair's nosing.
+constexpr double kFlatSlopeDeg = 3.0;
 
 struct Sample {
   int64_t cell = 0;  // row * cols + col
   float height = 0.0f;
   uint32_t mesh = 0, triangle = 0;
+  bool flat = false;  // from a near-horizontal triangle
 };
 
 struct DisjointSets {
@@ -40,41 +48,58 @@ struct DisjointSets {
 };
 
 struct Grid {
-  float x0 = 0, z0 = 0, cell = 0.1f;
+  double x0 = 0, z0 = 0, cell = 0.1;
   int64_t cols = 0, rows = 0;
 };
 
-// Samples of one triangle at the centres of the cells it covers (one at its
-// centroid's cell when it covers no centre: a narrow tread still counts).
+struct Triangle {
+  Eigen::Vector3d a, b, c, normal;  // normal: (b - a) x (c - a), twice the area long
+};
+
+Triangle TriangleOf(const Mesh& mesh, size_t t) {
+  Triangle tri;
+  tri.a = mesh.positions[mesh.indices[3 * t]].cast<double>();
+  tri.b = mesh.positions[mesh.indices[3 * t + 1]].cast<double>();
+  tri.c = mesh.positions[mesh.indices[3 * t + 2]].cast<double>();
+  tri.normal = (tri.b - tri.a).cross(tri.c - tri.a);
+  return tri;
+}
+
+// Samples of one non-vertical triangle at the centres of the cells it
+// covers, row by row (work in proportion to its rows and its cells, not its
+// bounding box), each at the triangle's height there.
 template <typename Visit>
-void RasterizeTriangle(const Grid& grid, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                       Visit visit) {
-  const float min_x = std::min({a.x(), b.x(), c.x()}), max_x = std::max({a.x(), b.x(), c.x()});
-  const float min_z = std::min({a.z(), b.z(), c.z()}), max_z = std::max({a.z(), b.z(), c.z()});
-  const auto col_of = [&](float x) { return static_cast<int64_t>(std::floor((x - grid.x0) / grid.cell)); };
-  const auto row_of = [&](float z) { return static_cast<int64_t>(std::floor((z - grid.z0) / grid.cell)); };
-  const int64_t c0 = std::max<int64_t>(0, col_of(min_x)), c1 = std::min(grid.cols - 1, col_of(max_x));
-  const int64_t r0 = std::max<int64_t>(0, row_of(min_z)), r1 = std::min(grid.rows - 1, row_of(max_z));
-  const double area2 =
-      (double(b.x()) - a.x()) * (double(c.z()) - a.z()) - (double(c.x()) - a.x()) * (double(b.z()) - a.z());
-  bool any = false;
-  if (std::abs(area2) > 1e-12) {
-    for (int64_t r = r0; r <= r1; ++r)
-      for (int64_t col = c0; col <= c1; ++col) {
-        const double x = grid.x0 + (col + 0.5) * grid.cell, z = grid.z0 + (r + 0.5) * grid.cell;
-        // Barycentric coordinates in the (x, z) plane.
-        const double wb = ((x - a.x()) * (double(c.z()) - a.z()) - (double(c.x()) - a.x()) * (z - a.z())) / area2;
-        const double wc = ((double(b.x()) - a.x()) * (z - a.z()) - (x - a.x()) * (double(b.z()) - a.z())) / area2;
-        const double wa = 1.0 - wb - wc;
-        if (wa < -1e-9 || wb < -1e-9 || wc < -1e-9) continue;
-        visit(r * grid.cols + col, static_cast<float>(wa * a.y() + wb * b.y() + wc * c.y()));
-        any = true;
+void RasterizeTriangle(const Grid& grid, const Triangle& tri, Visit visit) {
+  const double min_z = std::min({tri.a.z(), tri.b.z(), tri.c.z()}), max_z = std::max({tri.a.z(), tri.b.z(), tri.c.z()});
+  const auto r0 = std::max<int64_t>(0, static_cast<int64_t>(std::ceil((min_z - grid.z0) / grid.cell - 0.5)));
+  const auto r1 = std::min(grid.rows - 1, static_cast<int64_t>(std::floor((max_z - grid.z0) / grid.cell - 0.5)));
+  const std::array<const Eigen::Vector3d*, 3> corners = {&tri.a, &tri.b, &tri.c};
+  for (int64_t r = r0; r <= r1; ++r) {
+    const double z = grid.z0 + (static_cast<double>(r) + 0.5) * grid.cell;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int e = 0; e < 3; ++e) {
+      const Eigen::Vector3d& p = *corners[e];
+      const Eigen::Vector3d& q = *corners[(e + 1) % 3];
+      if ((p.z() - z) * (q.z() - z) > 0.0) continue;  // the edge does not reach this row
+      if (p.z() == q.z()) {
+        lo = std::min({lo, p.x(), q.x()});
+        hi = std::max({hi, p.x(), q.x()});
+      } else {
+        const double x = p.x() + (z - p.z()) / (q.z() - p.z()) * (q.x() - p.x());
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
       }
-  }
-  if (!any) {
-    const Eigen::Vector3f centroid = (a + b + c) / 3.0f;
-    const int64_t col = col_of(centroid.x()), r = row_of(centroid.z());
-    if (col >= 0 && col < grid.cols && r >= 0 && r < grid.rows) visit(r * grid.cols + col, centroid.y());
+    }
+    if (!(lo <= hi)) continue;
+    const auto c0 = std::max<int64_t>(0, static_cast<int64_t>(std::ceil((lo - grid.x0) / grid.cell - 0.5)));
+    const auto c1 = std::min(grid.cols - 1, static_cast<int64_t>(std::floor((hi - grid.x0) / grid.cell - 0.5)));
+    for (int64_t col = c0; col <= c1; ++col) {
+      const double x = grid.x0 + (static_cast<double>(col) + 0.5) * grid.cell;
+      // The triangle's plane: n . (p - a) = 0 solved for y.
+      const double y =
+          tri.a.y() - (tri.normal.x() * (x - tri.a.x()) + tri.normal.z() * (z - tri.a.z())) / tri.normal.y();
+      visit(r * grid.cols + col, static_cast<float>(y));
+    }
   }
 }
 
@@ -99,6 +124,8 @@ void WalkableLevelOptions::Check() const {
   positive(flat_tolerance_m, 1.0, "flat tolerance");
   positive(min_level_area_m2, 1e6, "minimum level area");
   positive(cover_max_m, 100.0, "cover height");
+  if (!std::isfinite(max_samples) || max_samples < 1e3 || max_samples > 1e9)
+    throw InputError("walkable level options", fmt::format("sample cap {} must lie in [1e3, 1e9]", max_samples));
   if (!std::isfinite(max_slope_deg) || max_slope_deg < 0.0 || max_slope_deg > 60.0)
     throw InputError("walkable level options",
                      fmt::format("slope limit {} must lie in [0, 60] degrees", max_slope_deg));
@@ -110,70 +137,103 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
   options.Check();
   WalkableLevels result;
   result.triangle_level.resize(meshes.size());
-  for (size_t m = 0; m < meshes.size(); ++m) result.triangle_level[m].assign(meshes[m]->triangle_count(), -1);
+  result.triangle_covered.resize(meshes.size());
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    result.triangle_level[m].assign(meshes[m]->triangle_count(), -1);
+    result.triangle_covered[m].assign(meshes[m]->triangle_count(), 0);
+  }
 
-  // Upward triangles no steeper than the slope limit; every non-vertical one can cover a level.
-  const float cos_slope = static_cast<float>(std::cos(options.max_slope_deg * M_PI / 180.0));
-  Eigen::AlignedBox2f extent;
-  double up_area = 0.0;
+  // Upward triangles no steeper than the slope limit are floors (or ramps);
+  // every non-vertical one can cover a floor. The grid spans the floors.
+  const double cos_slope = std::cos(options.max_slope_deg * M_PI / 180.0);
+  const double cos_flat = std::cos(kFlatSlopeDeg * M_PI / 180.0);
+  const auto is_floor = [&](const Triangle& tri) {
+    const double norm = tri.normal.norm();
+    return norm > 0.0 && tri.normal.y() >= cos_slope * norm;
+  };
+  const auto is_cover = [](const Triangle& tri) {
+    const double norm = tri.normal.norm();
+    return norm > 0.0 && std::abs(tri.normal.y()) >= 0.1 * norm;  // walls cover nothing
+  };
+  Eigen::AlignedBox2d extent;
+  double projected_area = 0.0, row_extent = 0.0, triangles = 0.0;
   for (const Mesh* mesh : meshes)
     for (size_t t = 0; t < mesh->triangle_count(); ++t) {
-      const Eigen::Vector3f& a = mesh->positions[mesh->indices[3 * t]];
-      const Eigen::Vector3f& b = mesh->positions[mesh->indices[3 * t + 1]];
-      const Eigen::Vector3f& c = mesh->positions[mesh->indices[3 * t + 2]];
-      const Eigen::Vector3f n = (b - a).cross(c - a);
-      const float norm = n.norm();
-      if (norm <= 0.0f || n.y() < cos_slope * norm) continue;
-      up_area += 0.5 * std::abs(n.y());
-      for (const Eigen::Vector3f* p : {&a, &b, &c}) extent.extend(Eigen::Vector2f(p->x(), p->z()));
+      const Triangle tri = TriangleOf(*mesh, t);
+      if (!is_cover(tri)) continue;
+      projected_area += 0.5 * std::abs(tri.normal.y());
+      row_extent += std::max({tri.a.z(), tri.b.z(), tri.c.z()}) - std::min({tri.a.z(), tri.b.z(), tri.c.z()});
+      triangles += 1.0;
+      if (is_floor(tri))
+        for (const Eigen::Vector3d* p : {&tri.a, &tri.b, &tri.c}) extent.extend(Eigen::Vector2d(p->x(), p->z()));
     }
   if (extent.isEmpty()) return result;
 
   Grid grid;
-  grid.cell = static_cast<float>(std::max(options.cell_m, std::sqrt(up_area / kMaxSamples)));
+  grid.cell = std::max({options.cell_m, std::sqrt(projected_area / options.max_samples),
+                        row_extent / std::max(1.0, kMaxRowSteps - triangles)});
+  result.cell_m = grid.cell;
   grid.x0 = extent.min().x() - grid.cell;
   grid.z0 = extent.min().y() - grid.cell;
   grid.cols = static_cast<int64_t>(std::ceil((extent.max().x() - grid.x0) / grid.cell)) + 1;
   grid.rows = static_cast<int64_t>(std::ceil((extent.max().y() - grid.z0) / grid.cell)) + 1;
 
-  std::vector<Sample> floor, cover;
-  for (size_t m = 0; m < meshes.size(); ++m) {
-    const Mesh& mesh = *meshes[m];
-    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-      const Eigen::Vector3f& a = mesh.positions[mesh.indices[3 * t]];
-      const Eigen::Vector3f& b = mesh.positions[mesh.indices[3 * t + 1]];
-      const Eigen::Vector3f& c = mesh.positions[mesh.indices[3 * t + 2]];
-      const Eigen::Vector3f n = (b - a).cross(c - a);
-      const float norm = n.norm();
-      if (norm <= 0.0f || std::abs(n.y()) < 0.1f * norm) continue;  // walls cover nothing
-      const bool up = n.y() >= cos_slope * norm;
-      RasterizeTriangle(grid, a, b, c, [&](int64_t cell, float height) {
-        cover.push_back({cell, height, static_cast<uint32_t>(m), static_cast<uint32_t>(t)});
-        if (up) floor.push_back({cell, height, static_cast<uint32_t>(m), static_cast<uint32_t>(t)});
+  std::vector<Sample> raw;
+  for (size_t m = 0; m < meshes.size(); ++m)
+    for (size_t t = 0; t < meshes[m]->triangle_count(); ++t) {
+      const Triangle tri = TriangleOf(*meshes[m], t);
+      if (!is_floor(tri)) continue;
+      const bool flat = tri.normal.y() >= cos_flat * tri.normal.norm();
+      RasterizeTriangle(grid, tri, [&](int64_t cell, float height) {
+        raw.push_back({cell, height, static_cast<uint32_t>(m), static_cast<uint32_t>(t), flat});
       });
     }
-  }
   const auto by_cell = [](const Sample& x, const Sample& y) {
     return std::tie(x.cell, x.height, x.mesh, x.triangle) < std::tie(y.cell, y.height, y.mesh, y.triangle);
   };
-  std::sort(floor.begin(), floor.end(), by_cell);
-  std::sort(cover.begin(), cover.end(), by_cell);
+  std::sort(raw.begin(), raw.end(), by_cell);
   // Coincident surfaces (a rug on a floor, overlapping slabs) are one sample.
-  const std::vector<Sample> raw = std::move(floor);
+  std::vector<Sample> floor;
   std::vector<uint32_t> merged_into(raw.size());
-  floor.clear();
   for (size_t i = 0; i < raw.size(); ++i) {
     if (!floor.empty() && floor.back().cell == raw[i].cell &&
         raw[i].height - floor.back().height < options.flat_tolerance_m) {
       merged_into[i] = static_cast<uint32_t>(floor.size() - 1);
+      floor.back().flat = floor.back().flat || raw[i].flat;
       continue;
     }
     merged_into[i] = static_cast<uint32_t>(floor.size());
     floor.push_back(raw[i]);
   }
+  // Cover, only where there is floor to cover.
+  std::vector<Sample> cover;
+  for (size_t m = 0; m < meshes.size(); ++m)
+    for (size_t t = 0; t < meshes[m]->triangle_count(); ++t) {
+      const Triangle tri = TriangleOf(*meshes[m], t);
+      if (!is_cover(tri)) continue;
+      RasterizeTriangle(grid, tri, [&](int64_t cell, float height) {
+        const auto [first, last] = CellRange(floor, cell);
+        if (first < last) cover.push_back({cell, height, static_cast<uint32_t>(m), static_cast<uint32_t>(t), false});
+      });
+    }
+  std::sort(cover.begin(), cover.end(), by_cell);
+  // Covered: the first surface above (past the floor's own thickness of
+  // merged samples) lies between head height and a storey above. Terrain
+  // under a slab is not covered floor: the slab is right above it.
+  std::vector<uint8_t> covered(floor.size(), 0);
+  for (size_t i = 0; i < floor.size(); ++i) {
+    const auto [first, last] = CellRange(cover, floor[i].cell);
+    for (size_t j = first; j < last; ++j) {
+      const double above = cover[j].height - floor[i].height;
+      if (above <= options.flat_tolerance_m) continue;
+      covered[i] = above > options.cover_min_m && above <= options.cover_max_m;
+      break;
+    }
+  }
 
-  // Join neighbours: by the step height (walkable components) and by the
-  // flat tolerance (levels). Right and lower neighbours cover every pair once.
+  // Join neighbours: by the step height (walkable components) and, between
+  // flat samples, by the flat tolerance (levels). Right and lower neighbours
+  // cover every pair once; a row's last cell has no right neighbour.
   DisjointSets steps(floor.size()), flats(floor.size());
   for (size_t i = 0; i < floor.size(); ++i) {
     const int64_t col = floor[i].cell % grid.cols;
@@ -183,36 +243,33 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
       for (size_t j = first; j < last; ++j) {
         const float rise = std::abs(floor[j].height - floor[i].height);
         if (rise <= options.step_height_m) steps.Join(static_cast<uint32_t>(i), static_cast<uint32_t>(j));
-        if (rise < options.flat_tolerance_m) flats.Join(static_cast<uint32_t>(i), static_cast<uint32_t>(j));
+        if (floor[i].flat && floor[j].flat && rise < options.flat_tolerance_m)
+          flats.Join(static_cast<uint32_t>(i), static_cast<uint32_t>(j));
       }
     }
   }
 
   // Flat regions large enough are levels.
-  const double cell_area = double(grid.cell) * grid.cell;
+  const double cell_area = grid.cell * grid.cell;
   struct Region {
     double samples = 0, height_sum = 0, covered = 0;
     Eigen::AlignedBox2f bounds;
   };
   std::vector<Region> regions(floor.size());
   for (size_t i = 0; i < floor.size(); ++i) {
+    if (!floor[i].flat) continue;
     Region& region = regions[flats.Find(static_cast<uint32_t>(i))];
     region.samples += 1;
     region.height_sum += floor[i].height;
+    region.covered += covered[i];
     const int64_t col = floor[i].cell % grid.cols, row = floor[i].cell / grid.cols;
-    region.bounds.extend(Eigen::Vector2f(grid.x0 + (col + 0.5f) * grid.cell, grid.z0 + (row + 0.5f) * grid.cell));
-    const auto [first, last] = CellRange(cover, floor[i].cell);
-    for (size_t j = first; j < last; ++j) {
-      const double above = cover[j].height - floor[i].height;
-      if (above > options.cover_min_m && above <= options.cover_max_m) {
-        region.covered += 1;
-        break;
-      }
-    }
+    region.bounds.extend(Eigen::Vector2f(static_cast<float>(grid.x0 + (static_cast<double>(col) + 0.5) * grid.cell),
+                                         static_cast<float>(grid.z0 + (static_cast<double>(row) + 0.5) * grid.cell)));
   }
   std::vector<uint32_t> level_roots;
   for (size_t i = 0; i < floor.size(); ++i)
-    if (flats.Find(static_cast<uint32_t>(i)) == i && regions[i].samples * cell_area >= options.min_level_area_m2)
+    if (floor[i].flat && flats.Find(static_cast<uint32_t>(i)) == i &&
+        regions[i].samples * cell_area >= options.min_level_area_m2)
       level_roots.push_back(static_cast<uint32_t>(i));
   std::sort(level_roots.begin(), level_roots.end(), [&](uint32_t x, uint32_t y) {
     const double hx = regions[x].height_sum / regions[x].samples, hy = regions[y].height_sum / regions[y].samples;
@@ -235,17 +292,43 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
     result.levels.push_back(level);
   }
   // Each triangle's level: that of most of its samples (merged samples
-  // count as their survivor's); ties go to the lower level.
-  std::map<std::pair<uint32_t, uint32_t>, std::map<int, int>> level_votes;
+  // count as their survivor's; ties go to the lower level); covered when
+  // most of its samples are.
+  struct Vote {
+    uint32_t mesh, triangle;
+    int level;
+    uint8_t covered;
+  };
+  std::vector<Vote> votes;
+  votes.reserve(raw.size());
   for (size_t i = 0; i < raw.size(); ++i) {
-    const int level = level_of_root[flats.Find(merged_into[i])];
-    if (level >= 0) ++level_votes[{raw[i].mesh, raw[i].triangle}][level];
+    const uint32_t survivor = merged_into[i];
+    const int level = floor[survivor].flat ? level_of_root[flats.Find(survivor)] : -1;
+    votes.push_back({raw[i].mesh, raw[i].triangle, level, covered[survivor]});
   }
-  for (const auto& [triangle, counts] : level_votes) {
-    const auto best = std::max_element(counts.begin(), counts.end(), [](const auto& x, const auto& y) {
-      return x.second < y.second || (x.second == y.second && x.first > y.first);
-    });
-    result.triangle_level[triangle.first][triangle.second] = best->first;
+  std::sort(votes.begin(), votes.end(), [](const Vote& x, const Vote& y) {
+    return std::tie(x.mesh, x.triangle, x.level) < std::tie(y.mesh, y.triangle, y.level);
+  });
+  for (size_t i = 0; i < votes.size();) {
+    size_t end = i, covered_count = 0, best_count = 0;
+    int best = -1;
+    while (end < votes.size() && votes[end].mesh == votes[i].mesh && votes[end].triangle == votes[i].triangle) {
+      size_t run = end;
+      while (run < votes.size() && votes[run].mesh == votes[i].mesh && votes[run].triangle == votes[i].triangle &&
+             votes[run].level == votes[end].level) {
+        covered_count += votes[run].covered;
+        ++run;
+      }
+      // Levels come in increasing order: a tie keeps the lower; "no level" (-1) counts like any.
+      if (run - end > best_count) {
+        best_count = run - end;
+        best = votes[end].level;
+      }
+      end = run;
+    }
+    result.triangle_level[votes[i].mesh][votes[i].triangle] = best;
+    result.triangle_covered[votes[i].mesh][votes[i].triangle] = 2 * covered_count >= end - i ? 1 : 0;
+    i = end;
   }
   return result;
 }

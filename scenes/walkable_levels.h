@@ -8,11 +8,13 @@
 // floor, the floor above it, a stair tread between). Neighbouring samples
 // whose heights differ by at most the step height are joined (a stair's
 // risers, a ramp's incline): the joined sets are the walkable components. A
-// level is a flat region, neighbouring samples within a few centimetres of
-// each other, of at least a minimum area; stair treads and table tops are
-// too small to be levels. A level is covered where something lies above it
-// between head height and a storey's height above that: a building's floors
-// are covered, terrain is not.
+// level is a flat region, neighbouring samples of near-horizontal surfaces
+// (within 3 degrees) within a few centimetres of each other, of at least a
+// minimum area; stair treads and table tops are too small to be levels, and
+// a ramp joins levels without merging them. A level is covered where
+// something lies above it between head height and a storey's height above
+// that: a building's floors are covered, terrain is not. The field holds at
+// most four million samples: larger scenes are sampled at a larger cell.
 #pragma once
 
 #include <vector>
@@ -32,6 +34,9 @@ struct WalkableLevelOptions {
   double min_level_area_m2 = 4.0;
   // Cover: a surface between these heights above a level's sample.
   double cover_min_m = 1.9, cover_max_m = 8.0;
+  // The height field holds at most this many samples (floor and cover): the
+  // cell grows beyond cell_m for larger scenes.
+  double max_samples = 4e6;
   // Throws InputError naming the option.
   void Check() const;
 };
@@ -53,6 +58,12 @@ struct WalkableLevels {
   // Per mesh and triangle of the input: the level the triangle lies on, -1
   // for none (too steep, too small, or a step between levels).
   std::vector<std::vector<int>> triangle_level;
+  // Per mesh and triangle: 1 when most of its samples are covered.
+  std::vector<std::vector<uint8_t>> triangle_covered;
+  // The cell the height field used: options.cell_m, or larger for a scene
+  // too large to sample at it (then stairs with treads shallower than a cell
+  // may no longer join the storeys).
+  double cell_m = 0.0;
 
   bool Joined(size_t a, size_t b) const { return levels.at(a).component == levels.at(b).component; }
 };

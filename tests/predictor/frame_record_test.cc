@@ -247,9 +247,13 @@ TEST(FrameRecord, RefusesACrowdThatContradictsItself) {
       EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
     }
   };
-  refused([](nlohmann::json& j) { j["people"][3]["id"] = 2; }, "id 2 appears twice");
+  refused([](nlohmann::json& j) { j["people"][3]["id"] = 2; }, "id 2 after id 3");
   refused([](nlohmann::json& j) { j["people"][0]["id"] = 0; }, "an integer from 1");
   refused([](nlohmann::json& j) { j["people"][0]["id"] = 1.5; }, "an integer from 1");
+  refused([](nlohmann::json& j) { j["people"][4]["id"] = 40000; }, "to 32767");
+  refused([](nlohmann::json& j) { j["people"][1]["visible_pixels"] = 1e300; }, "must be a count");
+  refused([](nlohmann::json& j) { j["people"][1]["visible_pixels"] = -3; }, "must be a count");
+  refused([](nlohmann::json& j) { j["people"][1]["visible_pixels"] = 0; }, "a bbox but no visible pixels");
   refused([](nlohmann::json& j) { j["people"][1]["future_ego"].erase(0); }, "30 points");
   refused([](nlohmann::json& j) { j["people"][1]["position_world"] = {1.0, 2.0}; }, "position_world");
   refused([](nlohmann::json& j) { j["people"][1]["velocity_camera"][0] = nullptr; }, "wrong type");

@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
 
 #include "core/error.h"
 #include "scenes/ground_grid.h"
@@ -19,8 +22,9 @@
 namespace futureloc::scenes {
 namespace {
 
+// The house as a user would load it; `door_pattern` unset takes the default.
 Scene LoadHouse(const testing::HouseOptions& house, Environment environment,
-                const std::string& door_pattern = kDefaultDoorPattern) {
+                const std::optional<std::string>& door_pattern = std::nullopt) {
   const auto path = testing::ScratchDir() / "house.gltf";
   testing::WriteTwoStoreyHouse(path, house);
   LoadOptions options;
@@ -157,6 +161,94 @@ TEST(WalkableLevels, SceneInfoReportsEveryLevel) {
   EXPECT_EQ(info["levels"][1]["component"], info["levels"][2]["component"]);
   const std::string text = SceneSummaryText(scene, RasterizeGround(scene), "house.gltf", 0.1, {}, &levels);
   EXPECT_NE(text.find("levels:      4"), std::string::npos) << text;
+}
+
+// An OBJ of named quads: each "o name" with its corners (counter-clockwise seen from where it faces).
+std::string QuadsObj(const std::vector<std::pair<std::string, std::array<Eigen::Vector3f, 4>>>& quads) {
+  std::string obj;
+  int base = 1;
+  for (const auto& [name, corners] : quads) {
+    obj += "o " + name + "\n";
+    for (const Eigen::Vector3f& p : corners)
+      obj += "v " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+    obj += "f " + std::to_string(base) + " " + std::to_string(base + 1) + " " + std::to_string(base + 2) + "\n";
+    obj += "f " + std::to_string(base) + " " + std::to_string(base + 2) + " " + std::to_string(base + 3) + "\n";
+    base += 4;
+  }
+  return obj;
+}
+
+// An upward quad over x in [x0, x1], z in [0, 10], rising from y0 to y1 along x.
+std::pair<std::string, std::array<Eigen::Vector3f, 4>> Deck(const std::string& name, float x0, float x1, float y0,
+                                                            float y1) {
+  return {name,
+          {Eigen::Vector3f(x0, y0, 0), Eigen::Vector3f(x0, y0, 10), Eigen::Vector3f(x1, y1, 10),
+           Eigen::Vector3f(x1, y1, 0)}};
+}
+
+TEST(WalkableLevels, ARampJoinsTwoLevelsWithoutMergingThem) {
+  // Two decks 1 m apart joined by a 10-degree ramp (5.67 m long): chained
+  // neighbour to neighbour, the ramp's samples would make one level of all.
+  const auto path = testing::ScratchDir() / "decks.obj";
+  const float ramp = 1.0f / std::tan(10.0f * static_cast<float>(M_PI) / 180.0f);
+  testing::WriteTextFile(path, QuadsObj({Deck("Lower", 0, 10, 0, 0), Deck("Ramp", 10, 10 + ramp, 0, 1),
+                                         Deck("Upper", 10 + ramp, 20 + ramp, 1, 1)}));
+  const WalkableLevels levels = FindWalkableLevels(LoadScene(path));
+  ASSERT_EQ(levels.levels.size(), 2u);
+  EXPECT_NEAR(levels.levels[0].height_m, 0.0, 1e-3);
+  EXPECT_NEAR(levels.levels[1].height_m, 1.0, 1e-3);
+  EXPECT_NEAR(levels.levels[0].area_m2, 100.0, 3.0);
+  EXPECT_TRUE(levels.Joined(0, 1)) << "the ramp rises 1.8 cm per cell, well within a step";
+}
+
+TEST(WalkableLevels, ALongSliverAndAHugeTerrainStayCheap) {
+  // A floor and a sliver 28 km long and half a metre wide, diagonal: its
+  // bounding box is 4e10 cells of 0.1 m, its rows 2e5, its area 5,000 m^2.
+  // The rasterisation walks rows, so this takes a moment, not hours.
+  const auto dir = testing::ScratchDir();
+  std::string sliver = QuadsObj({Deck("Floor", 0, 10, 0, 0)});
+  sliver += "o Sliver\nv -10000 0.5 -10000\nv 10000 0.5 10000.5\nv 10000 0.5 10001\nf 5 6 7\n";
+  testing::WriteTextFile(dir / "sliver.obj", sliver);
+  const WalkableLevels thin = FindWalkableLevels(LoadScene(dir / "sliver.obj"));
+  EXPECT_NEAR(thin.cell_m, 0.1, 1e-9);
+  ASSERT_FALSE(thin.levels.empty());
+  EXPECT_NEAR(thin.levels[0].area_m2, 100.0, 3.0);
+  // A 1 x 1 km terrain with the cap at 10^5 samples: the cell grows to about
+  // 3.2 m and the level keeps its area.
+  testing::WriteTextFile(dir / "terrain.obj",
+                         QuadsObj({{"Terrain",
+                                    {Eigen::Vector3f(-500, 0, -500), Eigen::Vector3f(-500, 0, 500),
+                                     Eigen::Vector3f(500, 0, 500), Eigen::Vector3f(500, 0, -500)}}}));
+  WalkableLevelOptions capped;
+  capped.max_samples = 1e5;
+  const WalkableLevels terrain = FindWalkableLevels(LoadScene(dir / "terrain.obj"), capped);
+  EXPECT_NEAR(terrain.cell_m, std::sqrt(1e6 / 1e5), 1e-6);
+  ASSERT_EQ(terrain.levels.size(), 1u);
+  EXPECT_NEAR(terrain.levels[0].area_m2, 1e6, 1e6 * 0.02);
+}
+
+TEST(WalkableLevels, DoorsStayOutdoorsAndThePatternReadsNamesOneByOne) {
+  const auto has = [](const Scene& scene, const std::string& name) {
+    return std::any_of(scene.meshes.begin(), scene.meshes.end(), [&](const Mesh& m) { return m.name == name; });
+  };
+  // Outdoors the default keeps doors (a street's parked cars keep theirs).
+  EXPECT_TRUE(has(LoadHouse({}, Environment::kOutdoor), "Door_Front"));
+  // An OBJ's root node is named after the file: a file named for a door
+  // frame neither refuses the import nor spares its doors.
+  const auto path = testing::ScratchDir() / "door_frame_demo.obj";
+  testing::WriteTextFile(path, QuadsObj({Deck("Floor", 0, 10, 0, 0),
+                                         {"Door_01",
+                                          {Eigen::Vector3f(5, 0, 5), Eigen::Vector3f(6, 0, 5), Eigen::Vector3f(6, 2, 5),
+                                           Eigen::Vector3f(5, 2, 5)}},
+                                         {"DoorFrame_01",
+                                          {Eigen::Vector3f(5, 2, 5), Eigen::Vector3f(6, 2, 5),
+                                           Eigen::Vector3f(6, 2.2f, 5), Eigen::Vector3f(5, 2.2f, 5)}}}));
+  LoadOptions indoor;
+  indoor.environment = Environment::kIndoor;
+  const Scene scene = LoadScene(path, indoor);
+  EXPECT_FALSE(has(scene, "Door_01"));
+  EXPECT_TRUE(has(scene, "DoorFrame_01"));
+  EXPECT_TRUE(has(scene, "Floor"));
 }
 
 TEST(WalkableLevels, BadOptionsAreRefused) {

@@ -41,7 +41,7 @@ TEST(WalkableMap, KeepsARadiusFromObstaclesAndEdges) {
 TEST(WalkableMap, OpenDoorsJoinTheRoomsBehindThem) {
   const auto path = ::futureloc::testing::ScratchDir() / "house.gltf";
   ::futureloc::testing::WriteTwoStoreyHouse(path);
-  const auto components = [&](const std::string& door_pattern) {
+  const auto components = [&](const std::optional<std::string>& door_pattern) {
     scenes::LoadOptions options;
     options.environment = scenes::Environment::kIndoor;
     options.door_pattern = door_pattern;
@@ -52,7 +52,7 @@ TEST(WalkableMap, OpenDoorsJoinTheRoomsBehindThem) {
     EXPECT_FALSE(map.IsWalkable({-10.0, -10.0})) << "the terrain outside is not the indoor scene's ground";
     return std::pair(map.Component({-2.0, 1.0}), map.Component({2.5, 2.0}));
   };
-  const auto [living_open, bedroom_open] = components(scenes::kDefaultDoorPattern);
+  const auto [living_open, bedroom_open] = components(std::nullopt);
   EXPECT_GE(living_open, 0);
   EXPECT_EQ(living_open, bedroom_open);
   const auto [living_closed, bedroom_closed] = components("");

@@ -140,8 +140,9 @@ class Frame:
         for key, width in (("position_world", 3), ("velocity_world", 3), ("position_camera", 3),
                            ("velocity_camera", 3), ("position_ego", 2), ("velocity_ego", 2)):
             out[key] = numpy.asarray([p[key] for p in value], dtype=numpy.float64).reshape(count, width)
+        points = len(self.record["future_world"])  # every future has the wearer's number of points
         for key, width in (("future_world", 3), ("future_camera", 3), ("future_ego", 2)):
-            out[key] = numpy.asarray([p[key] for p in value], dtype=numpy.float64).reshape(count, -1, width)
+            out[key] = numpy.asarray([p[key] for p in value], dtype=numpy.float64).reshape(count, points, width)
         return out
 
     @property
