@@ -43,6 +43,11 @@ Eigen::Vector3d VelocityAt(const std::vector<Eigen::Vector3d>& track, size_t ste
 
 }  // namespace
 
+Rigid3 WorldFromPerson(const sim::CrowdTrack& track, size_t step) {
+  const size_t at = std::min(step, track.feet.size() - 1);
+  return MakeRigid(Eigen::AngleAxisd(track.heading[at], Eigen::Vector3d::UnitY()).toRotationMatrix(), track.feet[at]);
+}
+
 std::vector<Eigen::Vector3d> TrackFutureAfter(const std::vector<Eigen::Vector3d>& track, size_t step) {
   FL_CHECK(!track.empty());
   const int points = static_cast<int>(std::lround(predictor::kTrajectoryHorizonS * predictor::kTrajectoryRateHz));
@@ -113,9 +118,7 @@ std::vector<predictor::RecordPerson> CrowdAnnotations(const sim::Episode& episod
     for (const Eigen::Vector3d& p : person.future_world) person.future_ego.push_back(ego_point(p));
     if (const auto it = pixels_by_instance.find(track.instance_id); it != pixels_by_instance.end()) {
       person.visible_pixels = it->second;
-      const Rigid3 world_from_person =
-          MakeRigid(Eigen::AngleAxisd(track.heading[at], Eigen::Vector3d::UnitY()).toRotationMatrix(), track.feet[at]);
-      person.bbox = PersonBoxInImage(camera_from_world * world_from_person, track.height_m, camera);
+      person.bbox = PersonBoxInImage(camera_from_world * WorldFromPerson(track, at), track.height_m, camera);
     }
     people.push_back(std::move(person));
   }

@@ -24,6 +24,10 @@ namespace futureloc::corpus {
 // the wearer's future and each crowd member's.
 std::vector<Eigen::Vector3d> TrackFutureAfter(const std::vector<Eigen::Vector3d>& track, size_t step);
 
+// Where a crowd member stands at `step` (clamped to its track) and which way
+// it faces: the pose the renderer draws it at.
+Rigid3 WorldFromPerson(const sim::CrowdTrack& track, size_t step);
+
 // The box (u_min, v_min, u_max, v_max) around a person's whole body in the
 // image: the person template (scenes/person.h) scaled to `height_m` and
 // posed at `camera_from_person`, its triangles' edges clipped to the space

@@ -40,8 +40,7 @@ void CrowdAt(const sim::Episode& episode, size_t step, std::vector<render::Perso
              CrowdAtFrame* crowd) {
   for (const sim::CrowdTrack& track : episode.crowd) {
     render::PersonInstance person;
-    person.world_from_person = MakeRigid(
-        Eigen::AngleAxisd(track.heading[step], Eigen::Vector3d::UnitY()).toRotationMatrix(), track.feet[step]);
+    person.world_from_person = WorldFromPerson(track, step);
     person.height_m = static_cast<float>(track.height_m);
     person.instance_id = track.instance_id;
     person.appearance = track.appearance;
