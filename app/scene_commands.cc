@@ -17,7 +17,7 @@
 #include "scenes/scene_summary.h"
 #include "scenes/walkable_levels.h"
 #include "sim/collision_world.h"
-#include "sim/map_destinations.h"
+#include "sim/destination_choice.h"
 #include "sim/walkable_map.h"
 
 namespace futureloc::app {
@@ -99,16 +99,16 @@ void RunMake(const MakeFlags& flags) {
   }
 }
 
-// What walkers use in a scene without points of interest (sim/map_destinations.h).
+// What walkers use in a scene without points of interest (sim/map_destinations.h), on every layer.
 std::vector<DerivedDestination> DerivedDestinations(const Scene& scene) {
   if (!scene.pois.empty()) return {};
   const sim::CollisionWorld world(scene);
   const sim::WalkableMap map(scene, world);
   std::vector<DerivedDestination> derived;
-  for (const sim::MapDestination& d : sim::MapDestinations(map))
-    derived.push_back(
-        {d.kind, Eigen::Vector3f(static_cast<float>(d.point.x()), static_cast<float>(map.GroundHeight(d.point)),
-                                 static_cast<float>(d.point.y()))});
+  for (const sim::Destination& d : sim::MapDerivedDestinations(map))
+    derived.push_back({d.kind, Eigen::Vector3f(static_cast<float>(d.point.x()),
+                                               static_cast<float>(map.layer(d.layer).GroundHeight(d.point)),
+                                               static_cast<float>(d.point.y()))});
   return derived;
 }
 

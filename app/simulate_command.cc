@@ -67,8 +67,8 @@ void RunSimulate(const SimulateFlags& flags) {
       throw InputError(flags.scene, e.what());
     }
   }();
-  LogInfo("{}: {:.0f} m^2 walkable, {} Bullet checks at its boundary", flags.scene, map.WalkableArea(),
-          map.bullet_checks());
+  LogInfo("{}: {:.0f} m^2 walkable on {} layer(s), {} Bullet checks at its boundary", flags.scene,
+          map.TotalWalkableArea(), map.layer_count(), map.bullet_checks());
   sim::Episode episode = sim::SimulateEpisode(scene, world, map, options);
   episode.scene_file = flags.scene;
   PrepareOutputFile(flags.output);

@@ -2,16 +2,21 @@
 // planner, in scenes of about 50 m x 50 m (target: median under 50 ms), and
 // the cost of simulating an episode per simulated minute, and the cost of a
 // corpus frame's plausible futures against planning one OMPL query per
-// destination instead (issue 19).
+// destination instead (issue 19); and in a house of several storeys, the
+// layered map's cost, planning across storeys, and an episode there.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 
 #include "scenes/families.h"
+#include "scenes/scene_io.h"
 #include "sim/destination_choice.h"
 #include "sim/episode.h"
 #include "sim/plausible_futures.h"
+#include "tests/test_utility/two_storey_house.h"
 
 namespace {
 
@@ -77,16 +82,21 @@ void BM_PlanQuery(benchmark::State& state) {
                  std::to_string(static_cast<int>(size.y())) + " m");
 }
 
-void BM_EpisodeMinute(benchmark::State& state) {
-  Fixture& f = Get(state.range(0));
+// One simulated minute per iteration, at 30 Hz, with `crowd` others, seeds 0, 1, ...
+void SimulateMinutes(benchmark::State& state, const Fixture& f, int crowd) {
   uint64_t seed = 0;
   for (auto _ : state) {
     sim::EpisodeOptions options;
     options.seed = seed++;
     options.duration_s = 60.0;
-    options.crowd = 8;
+    options.crowd = crowd;
     benchmark::DoNotOptimize(sim::SimulateEpisode(f.scene, *f.world, *f.map, options));
   }
+}
+
+void BM_EpisodeMinute(benchmark::State& state) {
+  const Fixture& f = Get(state.range(0));
+  SimulateMinutes(state, f, 8);
   state.SetLabel(scenes::Families()[static_cast<size_t>(state.range(0))].name + ", 30 Hz, crowd of 8");
 }
 
@@ -162,6 +172,84 @@ void BM_PlausibleFutures(benchmark::State& state) {
   state.SetLabel(scenes::Families()[static_cast<size_t>(state.range(0))].name);
 }
 
+// The test house (tests/test_utility/two_storey_house.h) with
+// `upper_storeys` storeys above its ground floor, imported as an indoor
+// scene (its floors and stairs), with its world and layered map.
+Fixture& House(int64_t upper_storeys) {
+  static std::map<int64_t, std::unique_ptr<Fixture>> cache;
+  auto& slot = cache[upper_storeys];
+  if (!slot) {
+    const auto path =
+        std::filesystem::temp_directory_path() / ("futureloc-bench-house-" + std::to_string(::getpid()) + ".gltf");
+    futureloc::testing::HouseOptions house;
+    house.upper_storeys = static_cast<int>(upper_storeys);
+    futureloc::testing::WriteTwoStoreyHouse(path, house);
+    scenes::LoadOptions options;
+    options.environment = scenes::Environment::kIndoor;
+    slot = std::make_unique<Fixture>();
+    slot->scene = scenes::LoadScene(path, options);
+    std::filesystem::remove(path);
+    slot->world = std::make_unique<sim::CollisionWorld>(slot->scene);
+    slot->map = std::make_unique<sim::WalkableMap>(slot->scene, *slot->world);
+  }
+  return *slot;
+}
+
+std::string StoreysLabel(int64_t upper_storeys) { return std::to_string(upper_storeys + 1) + " storeys"; }
+
+void BM_StoreysMap(benchmark::State& state) {
+  Fixture& f = House(state.range(0));
+  int layers = 0;
+  size_t portals = 0;
+  for (auto _ : state) {
+    const sim::WalkableMap map(f.scene, *f.world);
+    layers = map.layer_count();
+    portals = map.portals().size();
+    benchmark::DoNotOptimize(map);
+  }
+  state.counters["layers"] = layers;
+  state.counters["portals"] = static_cast<double>(portals);
+  state.SetLabel(StoreysLabel(state.range(0)));
+}
+
+// 40 queries between random places of the house (8 m apart or more, any
+// storeys), each planned across layers.
+void BM_StoreysPlan(benchmark::State& state) {
+  Fixture& f = House(state.range(0));
+  const sim::Planner planner(*f.map, *f.world);
+  std::vector<std::pair<sim::MapPoint, sim::MapPoint>> queries;
+  Rng rng(99);
+  while (queries.size() < 40) {
+    const auto a = f.map->SampleRegion(rng, f.map->largest_region());
+    const auto b = f.map->SampleRegion(rng, f.map->largest_region());
+    if (a && b && ((a->point - b->point).norm() > 8.0 || a->layer != b->layer)) queries.push_back({*a, *b});
+  }
+  std::vector<double> ms;
+  int failed = 0, across = 0;
+  for (auto _ : state) {
+    for (size_t q = 0; q < queries.size(); ++q) {
+      sim::PlanOptions options;
+      options.seed = q;
+      const auto start = std::chrono::steady_clock::now();
+      const sim::PlanResult r = planner.Plan(queries[q].first, queries[q].second, options);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      failed += !r.solved();
+      across += queries[q].first.layer != queries[q].second.layer;
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["p90_ms"] = ms[ms.size() * 9 / 10];
+  state.counters["failed"] = failed;
+  state.counters["across_storeys"] = across;
+  state.SetLabel(StoreysLabel(state.range(0)));
+}
+
+void BM_StoreysEpisodeMinute(benchmark::State& state) {
+  SimulateMinutes(state, House(state.range(0)), 3);
+  state.SetLabel(StoreysLabel(state.range(0)) + ", 30 Hz, crowd of 3");
+}
+
 void PlannerArgs(benchmark::internal::Benchmark* b) {
   for (int64_t family = 0; family < static_cast<int64_t>(scenes::Families().size()); ++family)
     for (int64_t planner : {0, 1, 2, 3}) b->Args({family, planner});
@@ -176,6 +264,9 @@ BENCHMARK(BM_PlanQuery)->Apply(PlannerArgs);
 BENCHMARK(BM_EpisodeMinute)->Apply(FamilyArgs)->Iterations(2);
 BENCHMARK(BM_WalkableMap)->Apply(FamilyArgs)->Iterations(2);
 BENCHMARK(BM_PlausibleFutures)->Apply(FamilyArgs)->Iterations(1);
+BENCHMARK(BM_StoreysMap)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_StoreysPlan)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_StoreysEpisodeMinute)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 

@@ -35,8 +35,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // The people at one step: as the renderer draws them and as the collision
-// world and the labels see them.
-void CrowdAt(const sim::Episode& episode, size_t step, std::vector<render::PersonInstance>* people,
+// world and the labels see them. With `several_floors`, the ground labels'
+// occupancy leaves out people on another floor than the wearer (feet 1 m or
+// more apart in height): someone upstairs does not occupy the ground below.
+void CrowdAt(const sim::Episode& episode, size_t step, bool several_floors, std::vector<render::PersonInstance>* people,
              CrowdAtFrame* crowd) {
   for (const sim::CrowdTrack& track : episode.crowd) {
     render::PersonInstance person;
@@ -46,13 +48,15 @@ void CrowdAt(const sim::Episode& episode, size_t step, std::vector<render::Perso
     person.appearance = track.appearance;
     people->push_back(person);
     crowd->agents.push_back({track.feet[step], 0.25, track.height_m, track.instance_id});
-    crowd->feet.emplace_back(track.feet[step].x(), track.feet[step].z());
+    if (!several_floors || std::abs(track.feet[step].y() - episode.feet[step].y()) < 1.0)
+      crowd->feet.emplace_back(track.feet[step].x(), track.feet[step].z());
   }
 }
 
 // The frame's plausible futures (sim/plausible_futures.h) in the record's
 // three frames: the true future first, as the record holds it; the others'
-// feet on the walkable map's ground.
+// feet on the ground of `map`, the layer the wearer stands on (the others
+// stay on it: docs/sim.md, "Several storeys").
 predictor::PlausibleFutureSet PlausibleFuturesAt(const sim::PlausibleFuturePlanner& planner,
                                                  const sim::WalkableMap& map, const sim::Episode& episode, size_t step,
                                                  const FrameInputs& inputs, const FrameProducts& products,
@@ -136,7 +140,8 @@ struct UnitGenerator::State {
   std::unique_ptr<scenes::Scene> scene;
   std::unique_ptr<sim::CollisionWorld> world;
   std::unique_ptr<sim::WalkableMap> map;
-  std::unique_ptr<sim::PlausibleFuturePlanner> futures;  // when the config keeps plausible futures
+  // When the config keeps plausible futures: one planner per map layer.
+  std::vector<std::unique_ptr<sim::PlausibleFuturePlanner>> futures;
   std::unique_ptr<render::StereoRenderer> renderer;
   std::string renderer_scene;
   // External scenes as imported, by index: each is imported once per
@@ -156,7 +161,7 @@ struct UnitGenerator::State {
 
 void UnitGenerator::State::PrepareScene(const CorpusUnit& unit) {
   if (scene_name != unit.scene_name()) {
-    futures.reset();
+    futures.clear();
     scene.reset();
     map.reset();
     world.reset();
@@ -176,9 +181,16 @@ void UnitGenerator::State::PrepareScene(const CorpusUnit& unit) {
     } catch (const InputError& e) {
       throw InputError(unit.name(), e.what());
     }
-    if (config.futures_count > 0)
-      futures = std::make_unique<sim::PlausibleFuturePlanner>(*world, *map, sim::SceneDestinations(*scene, *map),
-                                                              config.behaviour);
+    if (config.futures_count > 0) {
+      const std::vector<sim::Destination> destinations = sim::SceneDestinations(*scene, *map);
+      for (int k = 0; k < map->layer_count(); ++k) {
+        std::vector<sim::Destination> on_layer;
+        for (const sim::Destination& d : destinations)
+          if (d.layer == k) on_layer.push_back(d);
+        futures.push_back(std::make_unique<sim::PlausibleFuturePlanner>(*world, map->layer(k), std::move(on_layer),
+                                                                        config.behaviour));
+      }
+    }
     scene_name = unit.scene_name();
   }
   std::error_code error;
@@ -191,7 +203,7 @@ sim::Episode UnitGenerator::State::SimulateWalk(const CorpusUnit& unit, const fs
   options.seed = unit.walker_seed;
   options.duration_s = config.duration_s;
   options.rate_hz = kSimulationRateHz;
-  options.crowd = std::clamp(static_cast<int>(std::lround(config.crowd_density * map->WalkableArea() / 1000.0)), 0,
+  options.crowd = std::clamp(static_cast<int>(std::lround(config.crowd_density * map->TotalWalkableArea() / 1000.0)), 0,
                              config.crowd_max);
   sim::Episode episode = sim::SimulateEpisode(*scene, *world, *map, options);
   episode.scene_file = fs::relative(SceneFile(root, unit), root).generic_string();
@@ -239,7 +251,7 @@ std::optional<std::string> UnitGenerator::State::MakeFrame(const CorpusUnit& uni
   inputs.feet_world = episode.feet[step];
   inputs.future_world = TrackFutureAfter(episode.feet, step);
   std::vector<render::PersonInstance> people;
-  CrowdAt(episode, step, &people, &inputs.crowd);
+  CrowdAt(episode, step, map->layer_count() > 1, &people, &inputs.crowd);
 
   Stopwatch watch;
   render::StereoFrame rendered;
@@ -252,12 +264,17 @@ std::optional<std::string> UnitGenerator::State::MakeFrame(const CorpusUnit& uni
   }
   report.times.render += watch.Seconds();
   inputs.rendered = &rendered;
-  const FrameProducts products = ComputeFrameProducts(setting, inputs);
+  // Labels and ground truth on the level the wearer stands on: its layer's ground grid.
+  const int layer = map->LayerAt(inputs.feet_world);
+  FrameSetting on_layer = setting;
+  on_layer.grid = &map->layer(layer).grid();
+  const FrameProducts products = ComputeFrameProducts(on_layer, inputs);
   report.times += products.times;
   std::optional<predictor::PlausibleFutureSet> plausible;
-  if (futures) {
+  if (!futures.empty()) {
     watch.Restart();
-    plausible = PlausibleFuturesAt(*futures, *map, episode, step, inputs, products, config.Futures(),
+    plausible = PlausibleFuturesAt(*futures[static_cast<size_t>(layer)], map->layer(layer), episode, step, inputs,
+                                   products, config.Futures(),
                                    MixSeed(MixSeed(unit.walker_seed, HashString("plausible-futures")), number));
     report.times.futures += watch.Seconds();
   }

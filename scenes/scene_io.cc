@@ -271,6 +271,17 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
       WalkableLevelOptions level_options;
       level_options.max_slope_deg = options.ground_max_slope_deg;
       const WalkableLevels levels = FindWalkableLevels(all, level_options);
+      // Each level's covered floor: by the area of covered triangles, not a
+      // level's share, since a floor within a few centimetres of the terrain
+      // around it is one level with it, mostly uncovered, and its covered
+      // triangles are still the building's floor.
+      std::vector<double> covered_area(levels.levels.size(), 0.0);
+      for_each_up([&](size_t m, size_t t, double area, float) {
+        const int on = levels.triangle_level[m][t];
+        if (on >= 0 && levels.triangle_covered[m][t]) covered_area[static_cast<size_t>(on)] += area;
+      });
+      const double enough = std::max(level_options.min_level_area_m2,
+                                     0.10 * std::accumulate(covered_area.begin(), covered_area.end(), 0.0));
       std::optional<size_t> chosen;
       if (options.walk_level >= 0) {
         if (static_cast<size_t>(options.walk_level) >= levels.levels.size()) {
@@ -284,27 +295,33 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
         }
         chosen = static_cast<size_t>(options.walk_level);
       } else {
-        // By the area of covered triangles, not a level's share: a floor
-        // within a few centimetres of the terrain around it is one level
-        // with it, mostly uncovered, and its covered triangles are still the
-        // building's floor.
-        std::vector<double> covered_area(levels.levels.size(), 0.0);
-        for_each_up([&](size_t m, size_t t, double area, float) {
-          const int on = levels.triangle_level[m][t];
-          if (on >= 0 && levels.triangle_covered[m][t]) covered_area[static_cast<size_t>(on)] += area;
-        });
-        const double total = std::accumulate(covered_area.begin(), covered_area.end(), 0.0);
-        const double enough = std::max(level_options.min_level_area_m2, 0.10 * total);
         for (size_t k = 0; k < levels.levels.size() && !chosen; ++k)
           if (covered_area[k] >= enough) chosen = k;
       }
       if (chosen) {
-        // A named level is walked whole; the automatic choice walks its covered part.
+        // A named level is walked whole, alone. The automatic choice walks
+        // the building's floors: the covered part of that level and of every
+        // level stairs or ramps join to it with as much covered floor (the
+        // storeys above; not the terrain, not a roof), and the covered
+        // surfaces of no level that join them (the stairs' treads, landings).
         const bool whole = options.walk_level >= 0;
+        std::vector<uint8_t> walked(levels.levels.size(), 0);
+        uint64_t walked_bits = 0;
+        walked[*chosen] = 1;
+        if (!whole)
+          for (size_t k = 0; k < levels.levels.size(); ++k)
+            if (levels.Joined(k, *chosen) && covered_area[k] >= enough) walked[k] = 1;
+        for (size_t k = 0; k < levels.levels.size() && k < 64; ++k)
+          if (walked[k]) walked_bits |= uint64_t{1} << k;
         for (size_t m = 0; m < meshes.size(); ++m) is_ground[m].assign(meshes[m].mesh.triangle_count(), 0);
         for_each_up([&](size_t m, size_t t, double, float) {
-          if (levels.triangle_level[m][t] == static_cast<int>(*chosen) && (whole || levels.triangle_covered[m][t]))
-            is_ground[m][t] = 1;
+          const int on = levels.triangle_level[m][t];
+          if (whole) {
+            if (on == static_cast<int>(*chosen)) is_ground[m][t] = 1;
+          } else if (levels.triangle_covered[m][t]) {
+            if ((on >= 0 && walked[static_cast<size_t>(on)]) || (on < 0 && (levels.triangle_reach[m][t] & walked_bits)))
+              is_ground[m][t] = 1;
+          }
         });
         SplitGround(meshes, is_ground, scene, next_instance);
         return;

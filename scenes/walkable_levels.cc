@@ -138,9 +138,11 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
   WalkableLevels result;
   result.triangle_level.resize(meshes.size());
   result.triangle_covered.resize(meshes.size());
+  result.triangle_reach.resize(meshes.size());
   for (size_t m = 0; m < meshes.size(); ++m) {
     result.triangle_level[m].assign(meshes[m]->triangle_count(), -1);
     result.triangle_covered[m].assign(meshes[m]->triangle_count(), 0);
+    result.triangle_reach[m].assign(meshes[m]->triangle_count(), 0);
   }
 
   // Upward triangles no steeper than the slope limit are floors (or ramps);
@@ -291,6 +293,38 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
     level_of_root[root] = static_cast<int>(k);
     result.levels.push_back(level);
   }
+  // What the samples of no level connect to: each level's bit spreads from
+  // its samples through neighbours of no level within the step height (not
+  // into another level), so that a staircase's samples carry the bits of the
+  // storeys at its two ends. A sample's bits only grow, and there are at most
+  // 64 of them, so the work list ends.
+  std::vector<int> sample_level(floor.size());
+  std::vector<uint64_t> reach(floor.size(), 0);
+  std::vector<uint32_t> work;
+  for (size_t i = 0; i < floor.size(); ++i) {
+    sample_level[i] = floor[i].flat ? level_of_root[flats.Find(static_cast<uint32_t>(i))] : -1;
+    if (sample_level[i] >= 0 && sample_level[i] < 64) {
+      reach[i] = uint64_t{1} << sample_level[i];
+      work.push_back(static_cast<uint32_t>(i));
+    }
+  }
+  while (!work.empty()) {
+    const uint32_t i = work.back();
+    work.pop_back();
+    const int64_t col = floor[i].cell % grid.cols;
+    for (const int64_t neighbour : {col + 1 < grid.cols ? floor[i].cell + 1 : -1, col > 0 ? floor[i].cell - 1 : -1,
+                                    floor[i].cell + grid.cols, floor[i].cell - grid.cols}) {
+      if (neighbour < 0) continue;
+      const auto [first, last] = CellRange(floor, neighbour);
+      for (size_t j = first; j < last; ++j) {
+        if (sample_level[j] >= 0 || std::abs(floor[j].height - floor[i].height) > options.step_height_m) continue;
+        if ((reach[j] | reach[i]) == reach[j]) continue;
+        reach[j] |= reach[i];
+        work.push_back(static_cast<uint32_t>(j));
+      }
+    }
+  }
+
   // Each triangle's level: that of most of its samples (merged samples
   // count as their survivor's; ties go to the lower level); covered when
   // most of its samples are.
@@ -298,13 +332,13 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
     uint32_t mesh, triangle;
     int level;
     uint8_t covered;
+    uint64_t reach;
   };
   std::vector<Vote> votes;
   votes.reserve(raw.size());
   for (size_t i = 0; i < raw.size(); ++i) {
     const uint32_t survivor = merged_into[i];
-    const int level = floor[survivor].flat ? level_of_root[flats.Find(survivor)] : -1;
-    votes.push_back({raw[i].mesh, raw[i].triangle, level, covered[survivor]});
+    votes.push_back({raw[i].mesh, raw[i].triangle, sample_level[survivor], covered[survivor], reach[survivor]});
   }
   std::sort(votes.begin(), votes.end(), [](const Vote& x, const Vote& y) {
     return std::tie(x.mesh, x.triangle, x.level) < std::tie(y.mesh, y.triangle, y.level);
@@ -312,11 +346,13 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
   for (size_t i = 0; i < votes.size();) {
     size_t end = i, covered_count = 0, best_count = 0;
     int best = -1;
+    uint64_t reached = 0;
     while (end < votes.size() && votes[end].mesh == votes[i].mesh && votes[end].triangle == votes[i].triangle) {
       size_t run = end;
       while (run < votes.size() && votes[run].mesh == votes[i].mesh && votes[run].triangle == votes[i].triangle &&
              votes[run].level == votes[end].level) {
         covered_count += votes[run].covered;
+        if (votes[run].level < 0) reached |= votes[run].reach;
         ++run;
       }
       // Levels come in increasing order: a tie keeps the lower; "no level" (-1) counts like any.
@@ -328,6 +364,7 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
     }
     result.triangle_level[votes[i].mesh][votes[i].triangle] = best;
     result.triangle_covered[votes[i].mesh][votes[i].triangle] = 2 * covered_count >= end - i ? 1 : 0;
+    if (best < 0) result.triangle_reach[votes[i].mesh][votes[i].triangle] = reached;
     i = end;
   }
   return result;

@@ -60,6 +60,12 @@ struct WalkableLevels {
   std::vector<std::vector<int>> triangle_level;
   // Per mesh and triangle: 1 when most of its samples are covered.
   std::vector<std::vector<uint8_t>> triangle_covered;
+  // Per mesh and triangle of no level: the levels it connects to, bit k for
+  // level k (the first 64 levels): those reached from it through samples of
+  // no level within the step height of each other (a stair's treads reach
+  // the two storeys they join; a lone table top reaches none). 0 for the
+  // triangles of a level.
+  std::vector<std::vector<uint64_t>> triangle_reach;
   // The cell the height field used: options.cell_m, or larger for a scene
   // too large to sample at it (then stairs with treads shallower than a cell
   // may no longer join the storeys).

@@ -10,6 +10,7 @@ futureloc_add_library(sim
     episode_map.cc
     gaze.cc
     map_destinations.cc
+    map_layers.cc
     module_info.cc
     motion.cc
     planner.cc

@@ -1,6 +1,8 @@
 #include "sim/destination_choice.h"
 
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "core/geometry.h"
 #include "sim/map_destinations.h"
@@ -28,12 +30,39 @@ std::vector<Destination> SceneDestinations(const scenes::Scene& scene, const Wal
   for (const scenes::PointOfInterest& poi : scene.pois) {
     const scenes::DestinationMeaning& meaning = table[static_cast<size_t>(poi.kind)];
     if (meaning.weight <= 0.0) continue;
-    const auto snapped = map.Nearest({poi.position.x(), poi.position.z()}, 1.0);
-    if (snapped) destinations.push_back({*snapped, std::string(scenes::PoiKindName(poi.kind)), meaning});
+    const Eigen::Vector2d at(poi.position.x(), poi.position.z());
+    std::optional<Eigen::Vector2d> snapped;
+    int layer = 0;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < map.layer_count(); ++k) {
+      const auto candidate = map.layer(k).Nearest(at, 1.0);
+      if (!candidate) continue;
+      const double off =
+          map.layer_count() == 1 ? 0.0 : std::abs(map.layer(k).GroundHeight(*candidate) - poi.position.y());
+      if (off < nearest) {
+        nearest = off;
+        snapped = candidate;
+        layer = k;
+      }
+    }
+    if (snapped) destinations.push_back({*snapped, std::string(scenes::PoiKindName(poi.kind)), meaning, layer});
   }
-  if (scene.pois.empty())
-    for (const MapDestination& d : MapDestinations(map))
-      destinations.push_back({d.point, d.kind, MapDestinationMeaning(d.kind)});
+  if (scene.pois.empty()) destinations = MapDerivedDestinations(map);
+  return destinations;
+}
+
+std::vector<Destination> MapDerivedDestinations(const WalkableMap& map) {
+  std::vector<Destination> destinations;
+  for (int k = 0; k < map.layer_count(); ++k) {
+    const WalkableMap& here = map.layer(k);
+    for (const MapDestination& d : MapDestinations(here)) {
+      bool shared = false;
+      for (int j = 0; j < map.layer_count() && !shared; ++j)
+        shared = j != k && map.layer(j).IsWalkable(d.point) &&
+                 std::abs(map.layer(j).GroundHeight(d.point) - here.GroundHeight(d.point)) < 0.05;
+      if (!shared) destinations.push_back({d.point, d.kind, MapDestinationMeaning(d.kind), k});
+    }
+  }
   return destinations;
 }
 

@@ -21,6 +21,7 @@ struct Destination {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // walkable (x, z)
   std::string kind;  // a scenes::PoiKind name, "random", or a map-derived kind (sim/map_destinations.h)
   scenes::DestinationMeaning meaning;
+  int layer = 0;  // of the walkable map (sim/walkable_map.h)
 };
 
 // A random walkable point, or a place derived from an external mesh's map:
@@ -30,8 +31,15 @@ scenes::DestinationMeaning PassingMeaning();
 // The scene's destinations with meaning: its points of interest with a
 // positive weight in its family's table, snapped to the walkable map (within
 // 1 m; the others are dropped); for a scene without points of interest, the
-// places derived from its walkable map.
+// places derived from its walkable map. On a map of several layers, a point
+// of interest goes to the layer whose ground there is nearest its height, and
+// each layer gives its own map-derived places, less those on ground another
+// layer shares (a staircase's ends are not dead ends).
 std::vector<Destination> SceneDestinations(const scenes::Scene& scene, const WalkableMap& map);
+// The places derived from the map, as SceneDestinations gives them to a
+// scene without points of interest: every layer's (sim/map_destinations.h),
+// less those on ground another layer shares, with their meanings.
+std::vector<Destination> MapDerivedDestinations(const WalkableMap& map);
 
 // Whether `point` is in view for a walker at `position` looking along
 // `look_yaw` (radians, atan2(x, z)) with its eyes at `eye_height` (world y):

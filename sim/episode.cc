@@ -31,6 +31,12 @@ struct Walker {
   Leg leg;
   scenes::DestinationMeaning meaning;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  // The map layer it walks on (sim/walkable_map.h), and its ground there;
+  // the path's layer changes: from this arc length on, that layer.
+  int layer = 0;
+  double ground_m = 0.0;
+  int path_start_layer = 0;
+  std::vector<std::pair<double, int>> layer_changes;
   Eigen::Vector2d heading_vector = Eigen::Vector2d(0, 1);
   double pause_left = 0.0;
   double blocked_s = 0.0;
@@ -47,14 +53,33 @@ struct Walker {
   bool turning_back = false;  // braking to turn back
   bool leg_ready = false;     // standing, with the next leg planned (chosen on arrival)
   bool passing_right = true;  // keeps the one passed on its left
+
+  // The layer of the path at arc length s.
+  int LayerAtArc(double s) const {
+    int k = path_start_layer;
+    for (const auto& [from, into] : layer_changes)
+      if (s >= from) k = into;
+    return k;
+  }
 };
 
 class Simulation {
  public:
   Simulation(const scenes::Scene& scene, const CollisionWorld& world, const WalkableMap& map,
              const EpisodeOptions& options)
-      : world_(world), map_(map), options_(options), planner_(map, world) {
+      : world_(world), map_(map), options_(options), planner_(map, world), layered_(map.layer_count() > 1) {
     destinations_ = SceneDestinations(scene, map_);
+  }
+
+  // Whether two walkers can meet: on one floor (their ground within 1 m).
+  // On a map of one layer, always, as before layers existed.
+  bool SameFloor(const Walker& a, const Walker& b) const {
+    return !layered_ || !(std::abs(a.ground_m - b.ground_m) >= 1.0);
+  }
+  // Where the walker stands now: its layer from the path, its ground there.
+  void SettleLayer(Walker& w) const {
+    w.layer = w.LayerAtArc(w.follower.arc_length());
+    w.ground_m = map_.layer(w.layer).GroundHeight(w.position);
   }
 
   const std::vector<Destination>& destinations() const { return destinations_; }
@@ -66,13 +91,40 @@ class Simulation {
     return limits;
   }
 
+  // A plan from where `w` stands. A path keeps the bare radius everywhere
+  // but the planner's margin only where it was checked; on stairs, where the
+  // ground under a capsule changes tread by tread, a walker who stops between
+  // two checks can stand where a plan may not start. It then plans from the
+  // nearest place within 0.3 m where one may, and steps there first.
+  PlanResult PlanFromHere(const Walker& w, const MapPoint& goal, const PlanOptions& plan) const {
+    MapPoint from{w.position, w.layer};
+    if (!planner_.IsFree(w.position, w.layer)) {
+      for (int ring = 1; ring <= 6 && from.point == w.position; ++ring)
+        for (int k = 0; k < 16; ++k) {
+          const double angle = 2.0 * M_PI * k / 16.0, r = 0.05 * ring;
+          const Eigen::Vector2d p = w.position + r * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+          if (planner_.IsFree(p, w.layer)) {
+            from.point = p;
+            break;
+          }
+        }
+    }
+    PlanResult result = planner_.Plan(from, goal, plan);
+    if (result.solved() && from.point != w.position) {
+      result.path.insert(result.path.begin(), w.position);
+      result.layers.insert(result.layers.begin(), w.layer);
+      result.length_m += (from.point - w.position).norm();
+    }
+    return result;
+  }
+
   // Picks a destination and plans to it; false after max_leg_attempts failures.
   bool StartLeg(Walker& w, double now, int& failures, LegIntent intent = LegIntent::kNext) {
     for (int attempt = 0; attempt < options_.max_leg_attempts; ++attempt) {
       const Destination target = ChooseDestination(w, intent);
       PlanOptions plan = options_.plan;
       plan.seed = w.rng.NextSeed();
-      const PlanResult result = planner_.Plan(w.position, target.point, plan);
+      const PlanResult result = PlanFromHere(w, MapPoint{target.point, target.layer}, plan);
       if (!result.solved()) {
         ++failures;
         LogDebug("planning from ({:.1f}, {:.1f}) to {} ({:.1f}, {:.1f}): {}: {}", w.position.x(), w.position.y(),
@@ -80,6 +132,13 @@ class Simulation {
         continue;
       }
       w.follower = PathFollower(result.path, LimitsFor(w), 0.0);
+      w.path_start_layer = result.layers.empty() ? w.layer : result.layers.front();
+      w.layer_changes.clear();
+      double along = 0.0;  // the path's arc length at point i - 1, where a portal ends a layer's stretch
+      for (size_t i = 1; i < result.layers.size(); ++i) {
+        if (result.layers[i] != result.layers[i - 1]) w.layer_changes.emplace_back(along, result.layers[i]);
+        along += (result.path[i] - result.path[i - 1]).norm();
+      }
       w.lateral_offset = 0.0;  // the new path starts where the walker stands
       w.passing = nullptr;
       w.walking = true;
@@ -103,36 +162,38 @@ class Simulation {
   // neither, any destination.
   Destination ChooseDestination(Walker& w, LegIntent intent) {
     const IntentOptions& o = options_.intent;
-    const int component = map_.Component(w.position);
+    const WalkableMap& here = map_.layer(w.layer);
+    const int region = map_.Region(w.layer, here.Component(w.position));
     const bool turn_back = intent == LegIntent::kTurnBack;
     const bool want_ahead = !turn_back && w.rng.Bernoulli(o.ahead_probability);
     const double half_angle = DegToRad(o.ahead_half_angle_deg);
-    const double eye_height = map_.GroundHeight(w.position) + w.profile.eye_height_m;
+    const double eye_height = here.GroundHeight(w.position) + w.profile.eye_height_m;
     // In view: inside the cone and visible (a ray from the eyes to 1 m above
     // the destination's ground is not blocked), so that the way there starts
     // straight ahead.
-    const auto in_view = [&](const Eigen::Vector2d& p) {
-      return DestinationInView(world_, map_, w.position, w.look_yaw, eye_height, half_angle, p);
+    const auto in_view = [&](const Eigen::Vector2d& p, int layer) {
+      return DestinationInView(world_, map_.layer(layer), w.position, w.look_yaw, eye_height, half_angle, p);
     };
-    const auto on_wanted_side = [&](const Eigen::Vector2d& p) {
+    const auto on_wanted_side = [&](const Eigen::Vector2d& p, int layer) {
       if (turn_back) {
         const Eigen::Vector2d d = p - w.position;
         return std::abs(WrapAngle(std::atan2(d.x(), d.y()) - w.body_yaw)) > 0.5 * M_PI;
       }
-      return in_view(p) == want_ahead;
+      return in_view(p, layer) == want_ahead;
     };
     const auto reachable = [&](const Destination& d) {
-      return map_.Component(d.point) == component && (d.point - w.position).norm() >= options_.min_leg_m;
+      return map_.Region(d.layer, map_.layer(d.layer).Component(d.point)) == region &&
+             (d.point - w.position).norm() >= options_.min_leg_m;
     };
     const auto pick_weighted = [&](bool side_matters) -> std::optional<Destination> {
       double total = 0.0;
       for (const Destination& d : destinations_)
-        if (reachable(d) && (!side_matters || on_wanted_side(d.point))) total += d.meaning.weight;
+        if (reachable(d) && (!side_matters || on_wanted_side(d.point, d.layer))) total += d.meaning.weight;
       if (total <= 0.0) return std::nullopt;
       double pick = w.rng.Uniform() * total;
       const Destination* last = nullptr;
       for (const Destination& d : destinations_)
-        if (reachable(d) && (!side_matters || on_wanted_side(d.point))) {
+        if (reachable(d) && (!side_matters || on_wanted_side(d.point, d.layer))) {
           last = &d;
           pick -= d.meaning.weight;
           if (pick <= 0.0) return d;
@@ -142,11 +203,12 @@ class Simulation {
     };
     const auto pick_random = [&](bool side_matters) -> std::optional<Destination> {
       for (int attempt = 0; attempt < 48; ++attempt) {
-        const auto sample = map_.Sample(w.rng, component);
+        const auto sample = map_.SampleRegion(w.rng, region);
         if (!sample) break;
-        const double distance = (*sample - w.position).norm();
+        const double distance = (sample->point - w.position).norm();
         if (distance < options_.min_leg_m || distance > options_.max_random_leg_m) continue;
-        if (!side_matters || on_wanted_side(*sample)) return Destination{*sample, "random", PassingMeaning()};
+        if (!side_matters || on_wanted_side(sample->point, sample->layer))
+          return Destination{sample->point, "random", PassingMeaning(), sample->layer};
       }
       return std::nullopt;
     };
@@ -157,8 +219,8 @@ class Simulation {
       auto second = poi_first ? pick_random(side_matters) : pick_weighted(side_matters);
       if (second) return *second;
     }
-    return {w.position + Eigen::Vector2d(options_.min_leg_m, 0), "random",
-            PassingMeaning()};  // planning will say why not
+    return {w.position + Eigen::Vector2d(options_.min_leg_m, 0), "random", PassingMeaning(),
+            w.layer};  // planning will say why not
   }
 
   // Speed cap for `w` from the others: nobody closer than personal space
@@ -169,7 +231,7 @@ class Simulation {
     const Eigen::Vector2d t = w.heading_vector;
     int near = 0;
     for (const Walker* other : everyone) {
-      if (other == &w) continue;
+      if (other == &w || !SameFloor(w, *other)) continue;
       const Eigen::Vector2d d = other->position - w.position;
       const double distance = d.norm();
       if (distance <= options_.density_radius_m) ++near;
@@ -201,7 +263,7 @@ class Simulation {
     // lags while standing (a new leg may set off the other way).
     const Eigen::Vector2d t = w.follower.tangent();
     for (const Walker* other : everyone) {
-      if (other == &w || (w.priority != 0 && other->priority != 0)) continue;
+      if (other == &w || (w.priority != 0 && other->priority != 0) || !SameFloor(w, *other)) continue;
       const Eigen::Vector2d d = other->position - w.position;
       const double distance = d.norm();
       if (distance > 4.0 || distance < 1e-9 || t.norm() < 1e-9) continue;
@@ -248,7 +310,7 @@ class Simulation {
       if (w.follower.DistanceToTurn(options_.gaze.turn_curvature, 2.0)) return 0.0;
       double nearest = options_.passing_lookahead_m;
       for (const Walker* other : everyone) {
-        if (other == &w) continue;
+        if (other == &w || !SameFloor(w, *other)) continue;
         const Eigen::Vector2d r = relative(*other);
         if (r.x() <= 0.0 || r.x() >= nearest || std::abs(r.y() - w.lateral_offset) >= pass || !closing(*other))
           continue;
@@ -270,7 +332,8 @@ class Simulation {
     const double beside = relative(*w.passing).y();
     const auto room_for = [&](double offset) {
       // Free where the walker would stand, and 1 m further along.
-      return planner_.IsFree(on_path + offset * right) && planner_.IsFree(w.follower.PointAhead(1.0) + offset * right);
+      return planner_.IsFree(on_path + offset * right, w.layer) &&
+             planner_.IsFree(w.follower.PointAhead(1.0) + offset * right, w.LayerAtArc(w.follower.arc_length() + 1.0));
     };
     for (const bool right_side : {w.passing_right, !w.passing_right}) {
       const double wanted = std::clamp(beside + (right_side ? pass : -pass), -options_.passing_max_offset_m,
@@ -319,7 +382,7 @@ class Simulation {
     for (double offset = w.lateral_offset;;
          offset = std::abs(offset) <= 0.05 ? 0.0 : offset - std::copysign(0.05, offset)) {
       const Eigen::Vector2d p = within_reach(on_path + offset * right);
-      if (planner_.IsFree(p)) {
+      if (planner_.IsFree(p, w.LayerAtArc(w.follower.arc_length()))) {
         placed = p;
         break;
       }
@@ -375,7 +438,8 @@ class Simulation {
     // Stopped short of someone in the way counts as contact (below).
     bool contact = braking_cap < 0.05;
     for (const Walker* other : everyone) {
-      if (other == &w || (w.priority != 0 && other->priority != 0)) continue;  // the crowd may brush past each other
+      // The crowd may brush past each other; people on another floor are not in the way.
+      if (other == &w || (w.priority != 0 && other->priority != 0) || !SameFloor(w, *other)) continue;
       // Only a step towards the other (within 60 degrees) is refused, so
       // that someone who stands close can still be walked away from; and,
       // whatever its direction (a step aside while passing), one that brings
@@ -391,6 +455,7 @@ class Simulation {
         break;
       }
     }
+    SettleLayer(w);
     if (w.follower.speed() > 0.05) {
       w.heading_vector = w.follower.tangent();
       const double target = std::atan2(w.heading_vector.x(), w.heading_vector.y());
@@ -469,13 +534,14 @@ class Simulation {
     if (const auto turn = w.follower.DistanceToTurn(g.turn_curvature, g.fixation_horizon_m))
       distance = std::min(distance, std::max(g.near_fixation_m, *turn));
     distance = std::min(distance, std::max(g.near_fixation_m, w.follower.remaining()));
-    const double ground_here = map_.GroundHeight(w.position);
+    const double ground_here = map_.layer(w.layer).GroundHeight(w.position);
     const double probe_limit_m = std::min(distance, 4.0);
     for (int step_index = 1; 0.5 * step_index <= probe_limit_m; ++step_index) {
       const double along = 0.5 * step_index;  // every half metre, as exact as the old sum
       const Eigen::Vector2d p = w.follower.PointAhead(along);
-      const double step = std::abs(map_.GroundHeight(p) - ground_here);
-      if ((std::isfinite(step) && step > g.kerb_height_m) || map_.Clearance(p) < g.clutter_clearance_m) {
+      const WalkableMap& there = map_.layer(w.LayerAtArc(w.follower.arc_length() + along));
+      const double step = std::abs(there.GroundHeight(p) - ground_here);
+      if ((std::isfinite(step) && step > g.kerb_height_m) || there.Clearance(p) < g.clutter_clearance_m) {
         distance = std::min(distance, std::max(g.near_fixation_m, along));
         break;
       }
@@ -486,7 +552,7 @@ class Simulation {
     // within 12 m other than the goal.
     double nearest_person = 8.0;
     for (const Walker* other : everyone) {
-      if (other == &w) continue;
+      if (other == &w || !SameFloor(w, *other)) continue;
       const Eigen::Vector2d d = other->position - w.position;
       const double r = d.norm();
       if (r < 1e-6) continue;
@@ -503,6 +569,7 @@ class Simulation {
     if (!s.glance_target_yaw) {
       double nearest = 12.0;
       for (const Destination& d : destinations_) {
+        if (d.layer != w.layer) continue;
         const Eigen::Vector2d v = d.point - w.position;
         const double r = v.norm();
         if (r < nearest && r > 1.0 && (d.point - w.leg.destination).norm() > 0.5) {
@@ -523,6 +590,7 @@ class Simulation {
   const WalkableMap& map_;
   const EpisodeOptions& options_;
   Planner planner_;
+  bool layered_ = false;
   std::vector<Destination> destinations_;
 };
 
@@ -602,21 +670,27 @@ Episode SimulateEpisode(const scenes::Scene& scene, const CollisionWorld& world,
   };
   // The wearer's eye height is drawn directly (its range is the design's).
   Walker wearer = make_walker(0, "wearer", options.eye_height_min + 0.11, options.eye_height_max + 0.11);
-  const int main_component = map.largest_component();
-  const auto start = map.Sample(wearer.rng, main_component);
+  // Everyone starts in the largest region (with one layer, the largest component).
+  const int main_region = map.largest_region();
+  const auto start = map.SampleRegion(wearer.rng, main_region);
   if (!start) throw InputError("scene has no walkable region large enough to start in");
-  wearer.position = *start;
+  const auto place = [&](Walker& w, const MapPoint& p) {
+    w.position = p.point;
+    w.layer = w.path_start_layer = p.layer;
+    w.ground_m = map.layer(p.layer).GroundHeight(p.point);
+  };
+  place(wearer, *start);
   std::vector<Walker> crowd;
   for (int i = 0; i < options.crowd; ++i) {
     Walker w = make_walker(static_cast<uint32_t>(i + 1), fmt::format("crowd/{}", i), options.crowd_height_min,
                            options.crowd_height_max);
     for (int attempt = 0; attempt < 32; ++attempt) {
-      const auto p = map.Sample(w.rng, main_component);
-      if (p && (*p - wearer.position).norm() > 3.0) {
-        w.position = *p;
+      const auto p = map.SampleRegion(w.rng, main_region);
+      if (p && ((p->point - wearer.position).norm() > 3.0 || p->layer != wearer.layer)) {
+        place(w, *p);
         break;
       }
-      if (p) w.position = *p;
+      if (p) place(w, *p);
     }
     crowd.push_back(std::move(w));
   }
@@ -664,7 +738,7 @@ Episode SimulateEpisode(const scenes::Scene& scene, const CollisionWorld& world,
     for (Walker& w : crowd) w.look_yaw = w.body_yaw;
     const bool paused = !wearer.walking;
     const double speed = situation.speed;
-    const double ground = map.GroundHeight(wearer.position);
+    const double ground = map.layer(wearer.layer).GroundHeight(wearer.position);
     const Eigen::Vector3d feet(wearer.position.x(), ground, wearer.position.y());
     const Eigen::Vector3d eye = feet + Eigen::Vector3d(0, wearer.profile.eye_height_m, 0) + head.bob;
     const Rigid3 world_from_eye = MakeRigid(WorldFromCameraRotation(head.yaw, head.pitch, head.roll), eye);
@@ -681,7 +755,7 @@ Episode SimulateEpisode(const scenes::Scene& scene, const CollisionWorld& world,
     episode.world_from_camera.push_back(world_from_eye * options.eye_from_camera);
     for (size_t i = 0; i < crowd.size(); ++i) {
       const Eigen::Vector2d p = crowd[i].position;
-      episode.crowd[i].feet.emplace_back(p.x(), map.GroundHeight(p), p.y());
+      episode.crowd[i].feet.emplace_back(p.x(), map.layer(crowd[i].layer).GroundHeight(p), p.y());
       episode.crowd[i].heading.push_back(crowd[i].body_yaw);
     }
   }

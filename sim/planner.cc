@@ -1,5 +1,6 @@
 #include "sim/planner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -197,7 +198,144 @@ double PathLength(const std::vector<Eigen::Vector2d>& path) {
   return length;
 }
 
-Planner::Planner(const WalkableMap& map, const CollisionWorld& world) : map_(map), world_(world) { InitializeOmpl(); }
+Planner::Planner(const WalkableMap& map, const CollisionWorld& world) : map_(map), world_(world) {
+  InitializeOmpl();
+  for (int k = 1; k < map.layer_count(); ++k) upper_layers_.push_back(std::make_unique<Planner>(map.layer(k), world));
+}
+
+Planner::~Planner() = default;
+
+const Planner& Planner::ForLayer(int k) const {
+  if (k == 0) return *this;
+  if (k < 0 || k > static_cast<int>(upper_layers_.size()))
+    throw std::out_of_range(fmt::format("planner layer {} of {}", k, 1 + upper_layers_.size()));
+  return *upper_layers_[static_cast<size_t>(k - 1)];
+}
+
+PlanResult Planner::Plan(const MapPoint& start, const MapPoint& goal, const PlanOptions& options) const {
+  const auto on_one_layer = [&](const MapPoint& from, const MapPoint& to, const PlanOptions& o) {
+    PlanResult r = ForLayer(from.layer).Plan(from.point, to.point, o);
+    r.layers.assign(r.path.size(), from.layer);
+    return r;
+  };
+  const int layers = map_.layer_count();
+  const auto bad_layer = [&](const MapPoint& p) { return p.layer < 0 || p.layer >= layers; };
+  if (bad_layer(start) || bad_layer(goal)) {
+    PlanResult r;
+    r.status = bad_layer(start) ? PlanStatus::kInvalidStart : PlanStatus::kInvalidGoal;
+    r.message =
+        fmt::format("layer {} does not exist: the map has {}", bad_layer(start) ? start.layer : goal.layer, layers);
+    return r;
+  }
+  const int start_component = map_.layer(start.layer).Component(start.point);
+  const int goal_component = map_.layer(goal.layer).Component(goal.point);
+  if (start.layer == goal.layer && (start_component == goal_component || layers == 1 || start_component < 0 ||
+                                    goal_component < 0 || map_.Region(start) != map_.Region(goal)))
+    return on_one_layer(start, goal, options);  // solved, or the single layer's reason why not
+  if (start_component < 0 || goal_component < 0 || map_.Region(start) != map_.Region(goal)) {
+    // Not walkable, or unreachable: the layer's own checks say which.
+    if (start_component < 0 || !IsFree(start.point, start.layer)) return on_one_layer(start, start, options);
+    PlanResult r;
+    if (goal_component < 0 || !IsFree(goal.point, goal.layer)) {
+      r.status = PlanStatus::kInvalidGoal;
+      r.message = fmt::format("goal ({:.2f}, {:.2f}) on layer {} is not where a person can stand", goal.point.x(),
+                              goal.point.y(), goal.layer);
+      return r;
+    }
+    r.status = PlanStatus::kUnreachable;
+    r.message = fmt::format("goal ({:.2f}, {:.2f}) on layer {} lies in another walkable region than the start",
+                            goal.point.x(), goal.point.y(), goal.layer);
+    return r;
+  }
+  // Dijkstra over portal crossings: a state is standing at a portal, having
+  // crossed into one of its sides; the start and the goal are states of their own.
+  const std::vector<LayerPortal>& portals = map_.portals();
+  struct Side {
+    int layer, component;
+  };
+  const auto side = [&](size_t portal, int s) {
+    const LayerPortal& p = portals[portal];
+    return s == 0 ? Side{p.layer_a, p.component_a} : Side{p.layer_b, p.component_b};
+  };
+  const size_t states = 2 * portals.size() + 1;  // 2p + s: at portal p, now on side s; the last: the goal
+  const size_t goal_state = states - 1;
+  std::vector<double> cost(states, std::numeric_limits<double>::infinity());
+  std::vector<long> previous(states, -2);  // -1: from the start
+  std::vector<uint8_t> done(states, 0);
+  const auto relax = [&](const Side& here, const Eigen::Vector2d& from, double base, long from_state) {
+    for (size_t p = 0; p < portals.size(); ++p)
+      for (int s = 0; s < 2; ++s) {
+        const Side entry = side(p, s);
+        if (entry.layer != here.layer || entry.component != here.component) continue;
+        const size_t state = 2 * p + static_cast<size_t>(1 - s);  // crossed from side s into the other
+        const double c = base + (portals[p].point - from).norm();
+        if (c < cost[state]) {
+          cost[state] = c;
+          previous[state] = from_state;
+        }
+      }
+    if (here.layer == goal.layer && here.component == goal_component) {
+      const double c = base + (goal.point - from).norm();
+      if (c < cost[goal_state]) {
+        cost[goal_state] = c;
+        previous[goal_state] = from_state;
+      }
+    }
+  };
+  relax({start.layer, start_component}, start.point, 0.0, -1);
+  for (;;) {
+    size_t best = states;
+    for (size_t k = 0; k < states; ++k)
+      if (!done[k] && std::isfinite(cost[k]) && (best == states || cost[k] < cost[best])) best = k;
+    if (best == states || best == goal_state) break;
+    done[best] = 1;
+    relax(side(best / 2, static_cast<int>(best % 2)), portals[best / 2].point, cost[best], static_cast<long>(best));
+  }
+  if (!std::isfinite(cost[goal_state])) {
+    PlanResult r;
+    r.status = PlanStatus::kUnreachable;
+    r.message = "no chain of portals joins the start's layer to the goal's";
+    return r;
+  }
+  // The stretches, start to goal: each ends at a portal (or the goal) on the layer it was walked on.
+  std::vector<size_t> chain;
+  for (long k = previous[goal_state]; k >= 0; k = previous[static_cast<size_t>(k)])
+    chain.push_back(static_cast<size_t>(k));
+  std::reverse(chain.begin(), chain.end());
+  std::vector<std::pair<MapPoint, MapPoint>> stretches;
+  MapPoint from = start;
+  for (const size_t state : chain) {
+    const LayerPortal& portal = portals[state / 2];
+    const Side into = side(state / 2, static_cast<int>(state % 2));
+    const int out_of = into.layer == portal.layer_a ? portal.layer_b : portal.layer_a;
+    stretches.push_back({from, MapPoint{portal.point, out_of}});
+    from = MapPoint{portal.point, into.layer};
+  }
+  stretches.push_back({from, goal});
+  PlanResult result;
+  result.status = PlanStatus::kSolved;
+  for (size_t k = 0; k < stretches.size(); ++k) {
+    PlanOptions stretch_options = options;
+    if (k > 0) stretch_options.seed = MixSeed(options.seed, k);
+    const auto& [a, b] = stretches[k];
+    PlanResult part = on_one_layer(a, b, stretch_options);
+    result.seconds += part.seconds;
+    result.validity_checks += part.validity_checks;
+    if (!part.solved()) {
+      part.message = fmt::format("stretch {} of {} (layer {}, to ({:.2f}, {:.2f})): {}", k + 1, stretches.size(),
+                                 a.layer, b.point.x(), b.point.y(), part.message);
+      part.seconds = result.seconds;
+      part.validity_checks = result.validity_checks;
+      return part;
+    }
+    // The portal's point ends one stretch and starts the next: kept once, as the way in.
+    const size_t skip = result.path.empty() ? 0 : 1;
+    result.path.insert(result.path.end(), part.path.begin() + static_cast<long>(skip), part.path.end());
+    result.layers.insert(result.layers.end(), part.layers.begin() + static_cast<long>(skip), part.layers.end());
+  }
+  result.length_m = PathLength(result.path);
+  return result;
+}
 
 bool Planner::IsFree(const Eigen::Vector2d& p) const {
   if (!map_.IsWalkable(p)) return false;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -58,6 +59,9 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kTimeout;
   std::string message;                // why, when not solved
   std::vector<Eigen::Vector2d> path;  // ground points (x, z), start to goal; empty unless solved
+  // The layer of each path point (Plan with MapPoints): a portal's point is
+  // its way in, the next point already the layer beyond.
+  std::vector<int> layers;
   double length_m = 0.0;
   double seconds = 0.0;
   size_t validity_checks = 0;
@@ -71,11 +75,23 @@ void InitializeOmpl(uint64_t seed = 0);
 class Planner {
  public:
   Planner(const WalkableMap& map, const CollisionWorld& world);
+  ~Planner();
+  // On the map's layer 0.
   PlanResult Plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal, const PlanOptions& options) const;
+  // Across layers (docs/sim.md, "Several storeys"): within one layer's
+  // component as above; else through the portals, by the shortest chain of
+  // straight-line distances between them, planning each layer's stretch in
+  // turn (the first with the options' seed, each next one with a seed
+  // derived from it). Fails as the stretch that fails, or kUnreachable when
+  // the two lie in different regions.
+  PlanResult Plan(const MapPoint& start, const MapPoint& goal, const PlanOptions& options) const;
 
   // True when a person can stand at p with the map's margin: walkable map, and
   // Bullet where the map's clearance is marginal. Thread-safe.
   bool IsFree(const Eigen::Vector2d& p) const;
+  bool IsFree(const Eigen::Vector2d& p, int layer) const { return ForLayer(layer).IsFree(p); }
+  // The planner of layer k (0: this one).
+  const Planner& ForLayer(int k) const;
   bool SegmentFree(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double resolution) const;
   // The final check: Bullet capsule tests of the bare radius every
   // `resolution` metres along the path.
@@ -84,6 +100,7 @@ class Planner {
  private:
   const WalkableMap& map_;
   const CollisionWorld& world_;
+  std::vector<std::unique_ptr<Planner>> upper_layers_;
 };
 
 double PathLength(const std::vector<Eigen::Vector2d>& path);

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "sim/map_layers.h"
 
 namespace futureloc::sim {
 namespace {
@@ -63,6 +66,31 @@ void WalkableMapOptions::Check() const {
 WalkableMap::WalkableMap(const scenes::Scene& scene, const CollisionWorld& world, const WalkableMapOptions& options)
     : options_(options) {
   options_.Check();
+  std::vector<MapLayer> layers = SplitGroundIntoLayers(scene, options_.height_m, options_.step_height_m);
+  if (layers.empty()) {
+    Build(scene, world);
+  } else {
+    Build(layers[0].scene, world);
+    for (size_t k = 1; k < layers.size(); ++k)
+      upper_layers_.push_back(
+          std::unique_ptr<WalkableMap>(new WalkableMap(OneLayer{}, layers[k].scene, world, options_)));
+    for (MapLayer& layer : layers) level_heights_.push_back(std::move(layer.level_heights));
+  }
+  JoinLayers();
+}
+
+WalkableMap::WalkableMap(OneLayer, const scenes::Scene& scene, const CollisionWorld& world,
+                         const WalkableMapOptions& options)
+    : options_(options) {
+  Build(scene, world);
+  JoinLayers();  // one layer: each component its own region
+}
+
+WalkableMap::~WalkableMap() = default;
+WalkableMap::WalkableMap(WalkableMap&&) noexcept = default;
+WalkableMap& WalkableMap::operator=(WalkableMap&&) noexcept = default;
+
+void WalkableMap::Build(const scenes::Scene& scene, const CollisionWorld& world) {
   scenes::GroundGridOptions grid_options;
   grid_options.cell_m = options_.cell_m;
   grid_options.step_height_m = options_.step_height_m;
@@ -76,7 +104,7 @@ WalkableMap::WalkableMap(const scenes::Scene& scene, const CollisionWorld& world
   constexpr double kFar = 1e20;  // squared cells: "none"
   const auto transform = [&](auto is_target) {
     std::vector<double> squared(n);
-    for (size_t i = 0; i < n; ++i) squared[i] = is_target(grid_.state[i]) ? 0.0 : kFar;
+    for (size_t i = 0; i < n; ++i) squared[i] = is_target(i) ? 0.0 : kFar;
     const int longest = std::max(cols, rows);
     std::vector<double> line(static_cast<size_t>(longest)), out(static_cast<size_t>(longest)),
         z(static_cast<size_t>(longest) + 1);
@@ -98,9 +126,27 @@ WalkableMap::WalkableMap(const scenes::Scene& scene, const CollisionWorld& world
     return squared;
   };
   const std::vector<double> to_blocked =
-      transform([](uint8_t state) { return state != static_cast<uint8_t>(scenes::CellState::kFree); });
-  const std::vector<double> to_edge =
-      transform([](uint8_t state) { return state == static_cast<uint8_t>(scenes::CellState::kNoGround); });
+      transform([&](size_t i) { return grid_.state[i] != static_cast<uint8_t>(scenes::CellState::kFree); });
+  // The ground's edge: cells without ground, and both sides of a drop (a
+  // neighbour's ground more than a step higher or lower: the side of a
+  // staircase, the edge of a gallery), so that nobody walks off it.
+  std::vector<uint8_t> edge(n, 0);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const size_t i = grid_.Index(c, r);
+      if (grid_.state[i] == static_cast<uint8_t>(scenes::CellState::kNoGround)) {
+        edge[i] = 1;
+        continue;
+      }
+      for (const auto& [dc, dr] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        if (c + dc >= cols || r + dr >= rows) continue;
+        const size_t j = grid_.Index(c + dc, r + dr);
+        if (grid_.state[j] == static_cast<uint8_t>(scenes::CellState::kNoGround)) continue;
+        if (std::abs(grid_.ground_height[j] - grid_.ground_height[i]) > options_.step_height_m + 1e-3)
+          edge[i] = edge[j] = 1;
+      }
+    }
+  const std::vector<double> to_edge = transform([&](size_t i) { return edge[i] != 0; });
   // Clearance in metres, conservative: an obstacle may lie anywhere in its
   // cell, up to half a diagonal from the centre.
   clearance_.resize(n);
@@ -249,6 +295,180 @@ std::optional<Eigen::Vector2d> WalkableMap::Nearest(const Eigen::Vector2d& p, do
       }
     }
   return found;
+}
+
+const WalkableMap& WalkableMap::layer(int k) const {
+  if (k == 0) return *this;
+  if (k < 0 || k > static_cast<int>(upper_layers_.size()))
+    throw std::out_of_range(fmt::format("walkable map layer {} of {}", k, layer_count()));
+  return *upper_layers_[static_cast<size_t>(k - 1)];
+}
+
+const std::vector<double>& WalkableMap::layer_level_heights(int k) const {
+  static const std::vector<double> kNone;
+  return k >= 0 && k < static_cast<int>(level_heights_.size()) ? level_heights_[static_cast<size_t>(k)] : kNone;
+}
+
+int WalkableMap::LayerAt(const Eigen::Vector3d& feet) const {
+  if (upper_layers_.empty()) return 0;
+  const Eigen::Vector2d p(feet.x(), feet.z());
+  int best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < layer_count(); ++k) {
+    const double ground = layer(k).GroundHeight(p);
+    if (!(std::abs(ground - feet.y()) <= 0.1)) continue;
+    for (const double height : layer_level_heights(k))
+      if (std::abs(height - feet.y()) < best_distance) {
+        best_distance = std::abs(height - feet.y());
+        best = k;
+      }
+  }
+  return std::max(best, 0);
+}
+
+int WalkableMap::Region(int layer_index, int component) const {
+  if (component < 0 || layer_index < 0 || layer_index >= static_cast<int>(region_of_component_.size())) return -1;
+  const std::vector<int>& regions = region_of_component_[static_cast<size_t>(layer_index)];
+  return component < static_cast<int>(regions.size()) ? regions[static_cast<size_t>(component)] : -1;
+}
+
+std::optional<MapPoint> WalkableMap::SampleRegion(Rng& rng, int region) const {
+  if (region < 0 || region >= region_count()) return std::nullopt;
+  const auto& members = region_components_[static_cast<size_t>(region)];
+  if (members.size() == 1) {
+    const auto [k, component] = members.front();
+    const auto p = layer(k).Sample(rng, component);
+    if (!p) return std::nullopt;
+    return MapPoint{*p, k};
+  }
+  size_t total = 0;
+  for (const auto& [k, component] : members)
+    total += layer(k).cells_by_component_[static_cast<size_t>(component)].size();
+  if (total == 0) return std::nullopt;
+  size_t pick = rng.UniformInt(static_cast<uint64_t>(total));
+  for (const auto& [k, component] : members) {
+    const WalkableMap& map = layer(k);
+    const std::vector<size_t>& cells = map.cells_by_component_[static_cast<size_t>(component)];
+    if (pick >= cells.size()) {
+      pick -= cells.size();
+      continue;
+    }
+    const size_t i = cells[pick];
+    const Eigen::Vector2f centre = map.grid_.CellCenter(static_cast<int>(i % static_cast<size_t>(map.grid_.cols)),
+                                                        static_cast<int>(i / static_cast<size_t>(map.grid_.cols)));
+    return MapPoint{Eigen::Vector2d(centre.x(), centre.y()), k};
+  }
+  return std::nullopt;
+}
+
+double WalkableMap::TotalWalkableArea() const {
+  double area = 0.0;
+  for (int k = 0; k < layer_count(); ++k) area += layer(k).WalkableArea();
+  return area - static_cast<double>(shared_cells_) * grid_.cell * grid_.cell;
+}
+
+// Portals between every two layers and the regions they make. With one
+// layer, every component is its own region.
+void WalkableMap::JoinLayers() {
+  const int layers = layer_count();
+  // Union-find over (layer, component), numbered layer by layer.
+  std::vector<int> first(static_cast<size_t>(layers) + 1, 0);
+  for (int k = 0; k < layers; ++k)
+    first[static_cast<size_t>(k) + 1] =
+        first[static_cast<size_t>(k)] + static_cast<int>(layer(k).component_cells_.size());
+  std::vector<int> parent(static_cast<size_t>(first.back()));
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int a) {
+    while (parent[static_cast<size_t>(a)] != a)
+      a = parent[static_cast<size_t>(a)] = parent[static_cast<size_t>(parent[static_cast<size_t>(a)])];
+    return a;
+  };
+  for (int a = 0; a < layers; ++a)
+    for (int b = a + 1; b < layers; ++b) {
+      const WalkableMap &map_a = layer(a), &map_b = layer(b);
+      // Shared cells of map_a's grid, grouped by 4-neighbour connection (and
+      // the two components they join).
+      const scenes::GroundGrid& grid = map_a.grid_;
+      std::vector<int> shared(grid.state.size(), -1);  // component of map_b, or -1
+      for (const size_t i : map_a.walkable_cells_) {
+        const Eigen::Vector2f c = grid.CellCenter(static_cast<int>(i % static_cast<size_t>(grid.cols)),
+                                                  static_cast<int>(i / static_cast<size_t>(grid.cols)));
+        const Eigen::Vector2d p(c.x(), c.y());
+        const int component_b = map_b.Component(p);
+        if (component_b >= 0 && std::abs(map_b.GroundHeight(p) - grid.ground_height[i]) < 0.05) {
+          shared[i] = component_b;
+          ++shared_cells_;
+        }
+      }
+      std::vector<uint8_t> seen(grid.state.size(), 0);
+      for (const size_t start : map_a.walkable_cells_) {
+        if (shared[start] < 0 || seen[start]) continue;
+        std::vector<size_t> group = {start}, stack = {start};
+        seen[start] = 1;
+        const int component_a = map_a.component_[start], component_b = shared[start];
+        while (!stack.empty()) {
+          const size_t i = stack.back();
+          stack.pop_back();
+          const int c = static_cast<int>(i % static_cast<size_t>(grid.cols)),
+                    r = static_cast<int>(i / static_cast<size_t>(grid.cols));
+          for (const auto& [nc, nr] :
+               {std::pair{c - 1, r}, std::pair{c + 1, r}, std::pair{c, r - 1}, std::pair{c, r + 1}}) {
+            if (nc < 0 || nr < 0 || nc >= grid.cols || nr >= grid.rows) continue;
+            const size_t j = grid.Index(nc, nr);
+            if (seen[j] || shared[j] != component_b || map_a.component_[j] != component_a) continue;
+            seen[j] = 1;
+            group.push_back(j);
+            stack.push_back(j);
+          }
+        }
+        Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+        const auto centre_of = [&](size_t i) {
+          const Eigen::Vector2f c = grid.CellCenter(static_cast<int>(i % static_cast<size_t>(grid.cols)),
+                                                    static_cast<int>(i / static_cast<size_t>(grid.cols)));
+          return Eigen::Vector2d(c.x(), c.y());
+        };
+        for (const size_t i : group) mean += centre_of(i);
+        mean /= static_cast<double>(group.size());
+        size_t best = group.front();
+        for (const size_t i : group)
+          if ((centre_of(i) - mean).squaredNorm() < (centre_of(best) - mean).squaredNorm() - 1e-12 ||
+              ((centre_of(i) - mean).squaredNorm() <= (centre_of(best) - mean).squaredNorm() + 1e-12 && i < best))
+            best = i;
+        LayerPortal portal;
+        portal.point = centre_of(best);
+        portal.ground_m = grid.ground_height[best];
+        portal.layer_a = a;
+        portal.component_a = component_a;
+        portal.layer_b = b;
+        portal.component_b = component_b;
+        portal.shared_cells = group.size();
+        portals_.push_back(portal);
+        const int x = find(first[static_cast<size_t>(a)] + component_a),
+                  y = find(first[static_cast<size_t>(b)] + component_b);
+        if (x != y) parent[static_cast<size_t>(std::max(x, y))] = std::min(x, y);
+      }
+    }
+  // Regions numbered by their first (layer, component).
+  std::vector<int> region_of_root(parent.size(), -1);
+  region_of_component_.assign(static_cast<size_t>(layers), {});
+  std::vector<size_t> region_cells;
+  for (int k = 0; k < layers; ++k)
+    for (int c = 0; c < static_cast<int>(layer(k).component_cells_.size()); ++c) {
+      const int root = find(first[static_cast<size_t>(k)] + c);
+      if (region_of_root[static_cast<size_t>(root)] < 0) {
+        region_of_root[static_cast<size_t>(root)] = static_cast<int>(region_components_.size());
+        region_components_.emplace_back();
+        region_cells.push_back(0);
+      }
+      const int region = region_of_root[static_cast<size_t>(root)];
+      region_of_component_[static_cast<size_t>(k)].push_back(region);
+      region_components_[static_cast<size_t>(region)].emplace_back(k, c);
+      region_cells[static_cast<size_t>(region)] += layer(k).component_cells_[static_cast<size_t>(c)];
+    }
+  largest_region_ =
+      region_cells.empty()
+          ? -1
+          : static_cast<int>(std::max_element(region_cells.begin(), region_cells.end()) - region_cells.begin());
 }
 
 }  // namespace futureloc::sim

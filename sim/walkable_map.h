@@ -8,9 +8,17 @@
 // by a Bullet capsule test, so that the boundary of the walkable region is
 // exact where it matters. Connected components tell which places can reach
 // which.
+//
+// A scene with one storey above another is several such maps, its layers
+// (sim/map_layers.h, docs/sim.md "Several storeys"): the map itself is layer
+// 0, the lowest, and every query without a layer asks it; layer(k) is the
+// others'. Where two layers share walkable ground at the same height (the
+// middle of a staircase) a portal joins them, and regions are the components
+// portals join: a place can be reached from another in the same region.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -34,10 +42,53 @@ struct WalkableMapOptions {
   void Check() const;  // throws InputError("walkable map options: ...")
 };
 
+// A place on the layered map: (x, z) on a layer.
+struct MapPoint {
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  int layer = 0;
+};
+
+// Where two layers meet: a walkable cell centre both hold at the same ground
+// height, the one nearest the middle of the ground they share there.
+struct LayerPortal {
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  double ground_m = 0.0;
+  int layer_a = 0, component_a = -1;  // layer_a < layer_b
+  int layer_b = 0, component_b = -1;
+  size_t shared_cells = 0;
+};
+
 class WalkableMap {
  public:
   // Throws InputError when the scene has no walkable ground at all.
   WalkableMap(const scenes::Scene& scene, const CollisionWorld& world, const WalkableMapOptions& options = {});
+  ~WalkableMap();
+  WalkableMap(WalkableMap&&) noexcept;
+  WalkableMap& operator=(WalkableMap&&) noexcept;
+
+  // The layers, lowest first: 1 for a scene without storeys over each other.
+  int layer_count() const { return 1 + static_cast<int>(upper_layers_.size()); }
+  // Layer k (0: this map). Throws std::out_of_range for another k.
+  const WalkableMap& layer(int k) const;
+  // The mean heights of the walkable levels layer k holds (empty for a map of one layer).
+  const std::vector<double>& layer_level_heights(int k) const;
+  // The layer a person whose feet are at `feet` stands on: among the layers
+  // walkable under (x, z) with their ground within 0.1 m of the feet, the
+  // one with a level nearest the feet's height (so that halfway up a
+  // staircase the nearer storey); 0 when none is.
+  int LayerAt(const Eigen::Vector3d& feet) const;
+  const std::vector<LayerPortal>& portals() const { return portals_; }
+  // The region of a layer's component (-1 for a component < 0): with one
+  // layer, the component itself.
+  int Region(int layer, int component) const;
+  int Region(const MapPoint& p) const { return Region(p.layer, layer(p.layer).Component(p.point)); }
+  int region_count() const { return static_cast<int>(region_components_.size()); }
+  int largest_region() const { return largest_region_; }
+  // A walkable cell centre of `region` drawn uniformly by area (over its
+  // layers' cells; with one layer, the same draw as Sample(rng, region)).
+  std::optional<MapPoint> SampleRegion(Rng& rng, int region) const;
+  // Walkable area over every layer, ground two layers share counted once.
+  double TotalWalkableArea() const;
 
   const WalkableMapOptions& options() const { return options_; }
   const scenes::GroundGrid& grid() const { return grid_; }
@@ -70,6 +121,11 @@ class WalkableMap {
   size_t bullet_checks() const { return bullet_checks_; }
 
  private:
+  struct OneLayer {};
+  WalkableMap(OneLayer, const scenes::Scene& scene, const CollisionWorld& world, const WalkableMapOptions& options);
+  void Build(const scenes::Scene& scene, const CollisionWorld& world);
+  void JoinLayers();
+
   WalkableMapOptions options_;
   scenes::GroundGrid grid_;
   std::vector<float> clearance_;
@@ -79,6 +135,16 @@ class WalkableMap {
   std::vector<std::vector<size_t>> cells_by_component_;
   int largest_component_ = -1;
   size_t bullet_checks_ = 0;
+  // Layers 1 and up, with the level heights of every layer, the portals and
+  // the regions: (layer, component) pairs by region, and each layer's
+  // components' regions.
+  std::vector<std::unique_ptr<WalkableMap>> upper_layers_;
+  std::vector<std::vector<double>> level_heights_;
+  std::vector<LayerPortal> portals_;
+  std::vector<std::vector<std::pair<int, int>>> region_components_;
+  std::vector<std::vector<int>> region_of_component_;
+  int largest_region_ = -1;
+  size_t shared_cells_ = 0;
 
   bool CellOf(const Eigen::Vector2d& p, int& c, int& r) const;
 };

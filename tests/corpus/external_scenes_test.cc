@@ -14,15 +14,18 @@
 
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/npy.h"
 #include "corpus/config.h"
 #include "corpus/external_scene.h"
 #include "corpus/generation.h"
+#include "corpus/labels.h"
 #include "corpus/layout.h"
 #include "corpus/maintenance.h"
 #include "predictor/frame_record.h"
 #include "scenes/families.h"
 #include "scenes/scene_io.h"
 #include "sim/collision_world.h"
+#include "sim/destination_choice.h"
 #include "sim/map_destinations.h"
 #include "sim/walkable_map.h"
 #include "tests/test_utility/test_utility.h"
@@ -204,17 +207,20 @@ TEST(ExternalScenes, UnitsFromAForeignMeshVerify) {
 }
 
 // A two-storey house as a BIM tool exports it (glTF, doors, stairs, a terrain
-// plate around it), twice: by default and with its first floor (`level: 2`,
-// the third level from below after the terrain and the ground floor). Its
-// units verify, each walks its own storey inside the house (not the
-// terrain), and every pixel the renderer labels ground lies on that storey's
-// floor.
+// plate around it), twice: by default, the whole house (both floors and the
+// stairs), and with its first floor alone (`level: 2`, the third level from
+// below after the terrain and the ground floor). Its units verify; each walk
+// stays inside the house, on its floors or its stairs (the first-floor unit
+// on that floor); every pixel the renderer labels ground lies on a floor or a
+// tread; and the exact ground labels are those of the floor the wearer
+// stands on: on either floor, the floor around the wearer is seen.
 TEST(ExternalScenes, AHouseFromABimToolGivesUnitsOnEachStorey) {
   setenv("LP_NUM_THREADS", "1", 1);
   const fs::path dir = testing::ScratchDir();
   testing::WriteTwoStoreyHouse(dir / "house.gltf");
   testing::WriteTextFile(dir / "corpus.yaml", R"(scenes: {}
-duration_s: 16.5
+duration_s: 90
+sample_rate_hz: 0.2
 width: 320
 height: 240
 num_disparities: 48
@@ -233,13 +239,25 @@ external_scenes:
   const VerifyReport report = VerifyCorpus(dir / "corpus");
   for (const std::string& problem : report.problems) ADD_FAILURE() << problem;
   EXPECT_EQ(report.complete_units, 2u);
+  // The staircase (tests/test_utility/two_storey_house.h) and the floors.
+  const auto on_stairs = [](const Eigen::Vector3d& p) {
+    return p.x() > -3.55 && p.x() < -3.5 + 14 * 0.28 + 0.05 && p.z() > -3.85 && p.z() < -2.75 && p.y() > 0.1 &&
+           p.y() < 3.05;
+  };
+  const auto on_floor = [](const Eigen::Vector3d& p, double tolerance) {
+    return std::abs(p.y() - 0.15) < tolerance || std::abs(p.y() - 3.0) < tolerance;
+  };
   std::map<std::string, size_t> ground_pixels, frames;
+  std::map<std::string, std::set<int>> floors_walked;
   for (const predictor::FrameRecord& r : predictor::ReadFrameRecords(dir / "corpus")) {
     const bool first_floor = r.unit->find("first_floor") != std::string::npos;
-    const double floor = first_floor ? 3.0 : 0.15;
     ++frames[*r.unit];
     for (const Eigen::Vector3d& p : r.future_world) {
-      EXPECT_NEAR(p.y(), floor, 0.01) << r.source << ": the walk leaves its storey";
+      if (first_floor)
+        EXPECT_NEAR(p.y(), 3.0, 0.01) << r.source << ": the walk leaves its storey";
+      else
+        EXPECT_TRUE(on_floor(p, 0.01) || on_stairs(p))
+            << r.source << ": the walk leaves the ground at " << p.transpose();
       EXPECT_TRUE(std::abs(p.x()) < 5.0 && std::abs(p.z()) < 4.0) << r.source << ": the walk leaves the house";
     }
     const Image<uint8_t> parts = DecodePngGray8(testing::ReadTextFile(r.Resolve(r.labels_semantic)), r.labels_semantic);
@@ -248,15 +266,39 @@ external_scenes:
       for (int u = 0; u < parts.width(); u += 2) {
         if (parts.at(u, v) != static_cast<uint8_t>(scenes::PartLabel::kGround) || depth.at(u, v) == 0) continue;
         const Eigen::Vector3d world = r.world_from_camera * r.intrinsics.Unproject(u, v, depth.at(u, v) * 0.001);
-        ASSERT_NEAR(world.y(), floor, 0.03) << r.source << " pixel " << u << ", " << v;
+        if (first_floor)
+          ASSERT_NEAR(world.y(), 3.0, 0.03) << r.source << " pixel " << u << ", " << v;
+        else
+          ASSERT_TRUE(on_floor(world, 0.03) || on_stairs(world)) << r.source << " pixel " << u << ", " << v;
         ++ground_pixels[*r.unit];
       }
+    // The wearer's floor, where it stands on one: the exact labels around it
+    // are that floor's. Labelled by the other floor's map, the first floor
+    // would be hidden under its own slab (occluded), and the ground floor
+    // would show no ground beyond the stairwell.
+    const Eigen::Vector3d feet = r.world_from_camera.translation() - Eigen::Vector3d(0, r.wearer->eye_height_m, 0);
+    if (!on_floor(feet, 0.01)) continue;
+    floors_walked[*r.unit].insert(std::abs(feet.y() - 3.0) < 0.01 ? 1 : 0);
+    const NpyArray labels = ReadNpy(r.Resolve(r.labels_egospace));
+    ASSERT_EQ(labels.dtype, "|u1");
+    size_t visible = 0, free_in_view = 0;
+    for (const char code : labels.data) {
+      const auto label = static_cast<GroundLabel>(static_cast<uint8_t>(code));
+      visible += label == GroundLabel::kVisible;
+      free_in_view += label == GroundLabel::kVisible || label == GroundLabel::kOccluded;
+    }
+    EXPECT_GT(visible, free_in_view / 4) << r.source << ": " << visible << " of " << free_in_view
+                                         << " free cells in view are visible";
   }
   ASSERT_EQ(frames.size(), 2u);
   for (const auto& [unit, count] : frames) {
     EXPECT_EQ(count, PlannedFrames(config)) << unit;  // frames per unit
     EXPECT_GT(ground_pixels[unit], 1000u) << unit;
   }
+  // The whole house's walk (75 s of frames) has frames on both floors; the first floor's on that one.
+  ASSERT_EQ(floors_walked.size(), 2u);
+  for (const auto& [unit, floors] : floors_walked)
+    EXPECT_EQ(floors, (unit.find("first_floor") != std::string::npos ? std::set<int>{1} : std::set<int>{0, 1})) << unit;
 }
 
 TEST(ExternalScenes, SceneInfoListsTheDerivedDestinations) {
@@ -270,7 +312,7 @@ TEST(ExternalScenes, SceneInfoListsTheDerivedDestinations) {
   const scenes::Scene scene = LoadExternalScene(f.config.external_scenes[0]);
   const sim::CollisionWorld world(scene);
   const sim::WalkableMap map(scene, world);
-  const std::vector<sim::MapDestination> expected = sim::MapDestinations(map);
+  const std::vector<sim::Destination> expected = sim::MapDerivedDestinations(map);
   ASSERT_EQ(listed.size(), expected.size());
   std::set<std::string> kinds;
   for (size_t i = 0; i < expected.size(); ++i) {

@@ -1,7 +1,7 @@
 // Levels of a building the tests write themselves (a two-storey house as a
 // BIM tool exports it, tests/test_utility/two_storey_house.h): every floor
 // found with its area, the stairs joining the storeys, the indoor default
-// walking the house's ground floor rather than the terrain around it, and
+// walking the house's floors and stairs rather than the terrain around it, and
 // door leaves left out as open.
 #include "scenes/walkable_levels.h"
 
@@ -58,7 +58,7 @@ TEST(WalkableLevels, EveryFloorOfTheHouseIsALevelWithItsArea) {
   // and the first floor without its 4.3 x 1.2 m stairwell.
   EXPECT_NEAR(levels.levels[0].area_m2, 900.0, 900.0 * 0.02);
   EXPECT_NEAR(levels.levels[1].area_m2, 80.0, 80.0 * 0.03);
-  EXPECT_NEAR(levels.levels[2].area_m2, 80.0 - 4.32 * 1.2, 80.0 * 0.03);
+  EXPECT_NEAR(levels.levels[2].area_m2, 80.0 - 5.02 * 1.2, 80.0 * 0.03);
   EXPECT_NEAR(levels.levels[3].area_m2, 80.0, 80.0 * 0.03);
   // Floors are covered, terrain and roof are open to the sky.
   EXPECT_LT(levels.levels[0].covered_share, 0.15);
@@ -87,14 +87,45 @@ TEST(WalkableLevels, StairsJoinTheStoreysAndNothingJoinsTheRoof) {
   EXPECT_FALSE(strict.Joined(LevelIndex(strict, 0.15), LevelIndex(strict, 3.0)));
 }
 
+// The area of the scene's ground triangles (those labelled ground) whose
+// centres lie in [low, high) m.
+double GroundAreaBetween(const Scene& scene, double low, double high) {
+  double area = 0.0;
+  for (const Mesh& mesh : scene.meshes) {
+    if (mesh.label != PartLabel::kGround) continue;
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+      const Eigen::Vector3f& a = mesh.positions[mesh.indices[3 * t]];
+      const Eigen::Vector3f& b = mesh.positions[mesh.indices[3 * t + 1]];
+      const Eigen::Vector3f& c = mesh.positions[mesh.indices[3 * t + 2]];
+      const double y = (a.y() + b.y() + c.y()) / 3.0;
+      if (y >= low && y < high) area += 0.5 * (b - a).cross(c - a).norm();
+    }
+  }
+  return area;
+}
+
 TEST(WalkableLevels, AnIndoorSceneWalksItsBuildingNotTheTerrain) {
-  // Indoor: the house's ground floor (80 m^2), not the 900 m^2 terrain.
-  const GroundGrid indoor = RasterizeGround(LoadHouse({}, Environment::kIndoor));
-  EXPECT_NEAR(indoor.GroundArea(), 80.0, 80.0 * 0.03);
+  // Indoor: the house's floors and the stairs between them, not the 900 m^2
+  // terrain and not the roof.
+  const Scene house = LoadHouse({}, Environment::kIndoor);
+  EXPECT_NEAR(GroundAreaBetween(house, 0.1, 0.2), 80.0, 80.0 * 0.03) << "the ground floor";
+  EXPECT_NEAR(GroundAreaBetween(house, 2.95, 3.05), 80.0 - 5.02 * 1.2, 80.0 * 0.03) << "the first floor";
+  EXPECT_NEAR(GroundAreaBetween(house, 0.2, 2.95), 14 * 0.28 * 1.0, 0.01) << "the 14 treads";
+  EXPECT_EQ(GroundAreaBetween(house, -1.0, 0.1), 0.0) << "the terrain";
+  EXPECT_EQ(GroundAreaBetween(house, 3.05, 100.0), 0.0) << "the roof";
+  const GroundGrid indoor = RasterizeGround(house);
+  EXPECT_NEAR(indoor.GroundArea(), 80.0, 80.0 * 0.03) << "the house's footprint";
   EXPECT_TRUE(std::isnan(indoor.ground_height[0])) << "no ground at the terrain's corner";
+  // Without stairs the storeys are not joined: the ground floor alone.
+  testing::HouseOptions no_stairs;
+  no_stairs.stairs = false;
+  const Scene apart = LoadHouse(no_stairs, Environment::kIndoor);
+  EXPECT_NEAR(GroundAreaBetween(apart, 0.1, 0.2), 80.0, 80.0 * 0.03);
+  EXPECT_EQ(GroundAreaBetween(apart, 0.2, 100.0), 0.0);
   int c = 0, r = 0;
-  ASSERT_TRUE(indoor.CellOf(-2.0f, 1.0f, c, r));
-  EXPECT_NEAR(indoor.ground_height[indoor.Index(c, r)], 0.15, 1e-3);
+  const GroundGrid ground_floor = RasterizeGround(apart);
+  ASSERT_TRUE(ground_floor.CellOf(-2.0f, 1.0f, c, r));
+  EXPECT_NEAR(ground_floor.ground_height[ground_floor.Index(c, r)], 0.15, 1e-3);
   // Outdoor (and indoor scenes with no covered level): the lowest large level, the terrain.
   const GroundGrid outdoor = RasterizeGround(LoadHouse({}, Environment::kOutdoor));
   EXPECT_GT(outdoor.GroundArea(), 850.0);
@@ -107,7 +138,7 @@ TEST(WalkableLevels, ANamedLevelIsWalkedInsteadOfTheAutomaticChoice) {
   options.environment = Environment::kIndoor;
   options.walk_level = 2;  // terrain, ground floor, first floor, roof
   const GroundGrid first = RasterizeGround(LoadScene(path, options));
-  EXPECT_NEAR(first.GroundArea(), 80.0 - 4.32 * 1.2, 80.0 * 0.03);
+  EXPECT_NEAR(first.GroundArea(), 80.0 - 5.02 * 1.2, 80.0 * 0.03);
   int c = 0, r = 0;
   ASSERT_TRUE(first.CellOf(-2.0f, 1.0f, c, r));
   EXPECT_NEAR(first.ground_height[first.Index(c, r)], 3.0, 1e-3);
@@ -156,8 +187,11 @@ TEST(WalkableLevels, SceneInfoReportsEveryLevel) {
   const nlohmann::ordered_json info = SceneSummaryJson(scene, RasterizeGround(scene), "house.gltf", 0.1, {}, &levels);
   ASSERT_EQ(info["levels"].size(), 4u);
   EXPECT_NEAR(info["levels"][1]["area_m2"].get<double>(), 80.0, 80.0 * 0.03);
-  EXPECT_TRUE(info["levels"][1]["walked"].get<bool>());
+  // The floors are walked; the terrain and the roof are not.
   EXPECT_FALSE(info["levels"][0]["walked"].get<bool>());
+  EXPECT_TRUE(info["levels"][1]["walked"].get<bool>());
+  EXPECT_TRUE(info["levels"][2]["walked"].get<bool>());
+  EXPECT_FALSE(info["levels"][3]["walked"].get<bool>());
   EXPECT_EQ(info["levels"][1]["component"], info["levels"][2]["component"]);
   const std::string text = SceneSummaryText(scene, RasterizeGround(scene), "house.gltf", 0.1, {}, &levels);
   EXPECT_NE(text.find("levels:      4"), std::string::npos) << text;

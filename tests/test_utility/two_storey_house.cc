@@ -73,7 +73,7 @@ std::string Base64(const std::string& bytes) {
 
 std::vector<NamedMesh> HouseMeshes(const HouseOptions& options) {
   constexpr float kStorey = 3.0f, kSlab = 0.15f, kMaxRise = 0.19f, kGoing = 0.28f;
-  constexpr float kStairX0 = -4.5f;
+  constexpr float kStairX0 = -3.5f;  // a landing of 1.3 m at the foot of each flight
   std::vector<NamedMesh> meshes;
   NamedMesh terrain{"Terrain"};
   terrain.Horizontal(-15, 15, -15, 15, 0.0f);

@@ -1,0 +1,196 @@
+// Walking a building of several storeys (docs/sim.md, "Several storeys"):
+// the two-storey house the tests write themselves
+// (tests/test_utility/two_storey_house.h) is a map of two layers joined on
+// its staircase; a plan from one floor to the other climbs the stairs; one
+// walk reaches both floors without ever leaving the ground.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "scenes/scene_io.h"
+#include "sim/planner.h"
+#include "tests/sim/sim_setup.h"
+#include "tests/test_utility/test_utility.h"
+#include "tests/test_utility/two_storey_house.h"
+
+namespace futureloc::sim {
+namespace {
+
+// The staircase: 14 treads of 0.28 m from x = -3.5, across z in [-3.8, -2.8].
+constexpr double kStairX0 = -3.5, kStairX1 = -3.5 + 14 * 0.28, kStairZ0 = -3.8, kStairZ1 = -2.8;
+bool OnStairs(double x, double z) {
+  return x > kStairX0 - 0.05 && x < kStairX1 + 0.05 && z > kStairZ0 - 0.05 && z < kStairZ1 + 0.05;
+}
+bool InHouse(double x, double z) { return std::abs(x) < 5.0 && std::abs(z) < 4.0; }
+
+SimSetup House(const testing::HouseOptions& house = {}) {
+  const auto path = testing::ScratchDir() / "house.gltf";
+  testing::WriteTwoStoreyHouse(path, house);
+  scenes::LoadOptions options;
+  options.environment = scenes::Environment::kIndoor;
+  return SimSetup(scenes::LoadScene(path, options));
+}
+
+TEST(Storeys, TheHouseIsTwoLayersJoinedOnItsStairs) {
+  const SimSetup s = House();
+  const WalkableMap& map = *s.map;
+  ASSERT_EQ(map.layer_count(), 2);
+  EXPECT_NEAR(map.layer(0).GroundHeight({-2.0, 1.0}), 0.15, 1e-3);
+  EXPECT_NEAR(map.layer(1).GroundHeight({-2.0, 1.0}), 3.0, 1e-3);
+  EXPECT_TRUE(map.layer(0).IsWalkable({-2.0, 1.0}));
+  EXPECT_TRUE(map.layer(1).IsWalkable({-2.0, 1.0}));
+  EXPECT_EQ(map.LayerAt({-2.0, 0.15, 1.0}), 0);
+  EXPECT_EQ(map.LayerAt({-2.0, 3.0, 1.0}), 1);
+  // One portal, on the stairs, partway up.
+  ASSERT_EQ(map.portals().size(), 1u);
+  const LayerPortal& portal = map.portals().front();
+  EXPECT_TRUE(OnStairs(portal.point.x(), portal.point.y())) << portal.point.transpose();
+  EXPECT_GT(portal.ground_m, 0.5);
+  EXPECT_LT(portal.ground_m, 2.5);
+  EXPECT_EQ(map.Region(MapPoint{{-2.0, 1.0}, 0}), map.Region(MapPoint{{-2.0, 1.0}, 1}));
+  EXPECT_EQ(map.region_count(), 1);
+  // Nobody walks off the open side of the stairs: neither the tread next to
+  // the drop nor the floor below it is walkable; half a metre away the floor is.
+  EXPECT_FALSE(map.layer(0).IsWalkable({-1.5, -2.6}));
+  EXPECT_FALSE(map.layer(0).IsWalkable({-1.5, -2.95}));
+  EXPECT_TRUE(map.layer(0).IsWalkable({-1.5, -2.2}));
+  // Ground the two layers share (the middle of the stairs) counts once.
+  EXPECT_LT(map.TotalWalkableArea(), map.layer(0).WalkableArea() + map.layer(1).WalkableArea());
+
+  // Without stairs the indoor default is the ground floor alone: one layer.
+  testing::HouseOptions no_stairs;
+  no_stairs.stairs = false;
+  EXPECT_EQ(House(no_stairs).map->layer_count(), 1);
+}
+
+// Along a plan, every 5 cm, the ground under the walker rises or falls by
+// at most a riser; returns the heights.
+std::vector<double> GroundAlong(const WalkableMap& map, const PlanResult& plan) {
+  std::vector<double> heights;
+  for (size_t i = 0; i + 1 < plan.path.size(); ++i) {
+    const Eigen::Vector2d a = plan.path[i], b = plan.path[i + 1];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.05)));
+    for (int k = 0; k <= steps; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / steps);
+      // A segment is walked on the layer of its end (a portal's point is the way in).
+      const double ground = map.layer(plan.layers[i + 1]).GroundHeight(p);
+      EXPECT_TRUE(std::isfinite(ground)) << p.transpose();
+      if (!heights.empty()) EXPECT_LE(std::abs(ground - heights.back()), 0.2) << "a jump at " << p.transpose();
+      heights.push_back(ground);
+    }
+  }
+  return heights;
+}
+
+TEST(Storeys, APlanFromOneFloorToTheOtherClimbsTheStairs) {
+  const SimSetup s = House();
+  const Planner planner(*s.map, *s.world);
+  PlanOptions options;
+  options.seed = 3;
+  const MapPoint living{{-2.0, 1.0}, 0}, upstairs{{2.0, 2.0}, 1};
+  for (const auto& [from, to] : {std::pair{living, upstairs}, std::pair{upstairs, living}}) {
+    const PlanResult plan = planner.Plan(from, to, options);
+    ASSERT_TRUE(plan.solved()) << plan.message;
+    ASSERT_EQ(plan.layers.size(), plan.path.size());
+    EXPECT_EQ(plan.layers.front(), from.layer);
+    EXPECT_EQ(plan.layers.back(), to.layer);
+    int changes = 0;
+    for (size_t i = 1; i < plan.layers.size(); ++i) changes += plan.layers[i] != plan.layers[i - 1];
+    EXPECT_EQ(changes, 1);
+    const std::vector<double> heights = GroundAlong(*s.map, plan);
+    EXPECT_NEAR(heights.front(), from.layer == 0 ? 0.15 : 3.0, 1e-3);
+    EXPECT_NEAR(heights.back(), to.layer == 0 ? 0.15 : 3.0, 1e-3);
+    EXPECT_NEAR(plan.length_m, PathLength(plan.path), 1e-9);
+  }
+  // Within one layer it is the layer's own plan.
+  const PlanResult same = planner.Plan(MapPoint{{-2.0, 1.0}, 1}, MapPoint{{2.0, 2.0}, 1}, options);
+  ASSERT_TRUE(same.solved()) << same.message;
+  for (const int layer : same.layers) EXPECT_EQ(layer, 1);
+  // A goal in the air (the stairwell beside the foot of the stairs, on the
+  // first floor) is refused as such.
+  const PlanResult hole = planner.Plan(living, MapPoint{{-4.2, -3.3}, 1}, options);
+  EXPECT_FALSE(hole.solved());
+  EXPECT_EQ(hole.status, PlanStatus::kInvalidGoal) << hole.message;
+  const PlanResult no_layer = planner.Plan(living, MapPoint{{2.0, 2.0}, 5}, options);
+  EXPECT_EQ(no_layer.status, PlanStatus::kInvalidGoal);
+}
+
+TEST(Storeys, OneWalkReachesBothFloorsAndNeverLeavesTheGround) {
+  const SimSetup s = House();
+  EpisodeOptions options;
+  options.seed = 11;
+  options.duration_s = 600.0;
+  options.crowd = 3;
+  const Episode e = s.Run(options);
+  ASSERT_EQ(e.frame_count(), 18001u) << "the walk ended early";
+  EXPECT_EQ(e.planning_failures, 0);
+  size_t ground_floor = 0, first_floor = 0, stairs = 0;
+  const auto check_track = [&](const std::vector<Eigen::Vector3d>& feet, const std::string& who) {
+    for (size_t i = 0; i < feet.size(); ++i) {
+      const Eigen::Vector3d& p = feet[i];
+      ASSERT_TRUE(InHouse(p.x(), p.z())) << who << " frame " << i << ": " << p.transpose();
+      const bool on_floor = std::abs(p.y() - 0.15) < 1e-3 || std::abs(p.y() - 3.0) < 1e-3;
+      ASSERT_TRUE(on_floor || OnStairs(p.x(), p.z())) << who << " frame " << i << ": in the air at " << p.transpose();
+      if (i > 0) ASSERT_LE(std::abs(p.y() - feet[i - 1].y()), 0.2) << who << " frame " << i << ": a jump";
+    }
+  };
+  check_track(e.feet, "the wearer");
+  for (size_t k = 0; k < e.crowd.size(); ++k) check_track(e.crowd[k].feet, "crowd member " + std::to_string(k));
+  for (const Eigen::Vector3d& p : e.feet) {
+    if (std::abs(p.y() - 0.15) < 1e-3)
+      ++ground_floor;
+    else if (std::abs(p.y() - 3.0) < 1e-3)
+      ++first_floor;
+    else
+      ++stairs;
+  }
+  EXPECT_GT(ground_floor, 300u) << "frames on the ground floor";
+  EXPECT_GT(first_floor, 300u) << "frames on the first floor";
+  EXPECT_GT(stairs, 30u) << "frames on the stairs";
+  // The same seed gives the same walk.
+  EXPECT_EQ(EpisodeToJson(s.Run(options)), EpisodeToJson(e));
+}
+
+// Four storeys, each flight beside the stairwell of the one below: four
+// layers, three portals, and a plan from the ground floor to the top floor
+// goes up every flight.
+TEST(Storeys, APlanClimbsEveryFlightOfAFourStoreyHouse) {
+  testing::HouseOptions tall;
+  tall.upper_storeys = 3;
+  const SimSetup s = House(tall);
+  ASSERT_EQ(s.map->layer_count(), 4);
+  EXPECT_EQ(s.map->portals().size(), 3u);
+  EXPECT_EQ(s.map->region_count(), 1);
+  const Planner planner(*s.map, *s.world);
+  PlanOptions options;
+  options.seed = 5;
+  const PlanResult plan = planner.Plan(MapPoint{{2.0, 1.0}, 0}, MapPoint{{2.0, 1.0}, 3}, options);
+  ASSERT_TRUE(plan.solved()) << plan.message;
+  int changes = 0;
+  for (size_t i = 1; i < plan.layers.size(); ++i) changes += plan.layers[i] != plan.layers[i - 1];
+  EXPECT_EQ(changes, 3);
+  const std::vector<double> heights = GroundAlong(*s.map, plan);
+  EXPECT_NEAR(heights.front(), 0.15, 1e-3);
+  EXPECT_NEAR(heights.back(), 9.0, 1e-3);
+  // Walkers keep walking there: no run of failed legs ends an episode early
+  // (walkers who stop on the stairs can stand where a plan may not start:
+  // sim/episode.cc, PlanFromHere), and a walk goes up and down the flights.
+  for (const uint64_t seed : {0, 1, 2}) {
+    EpisodeOptions walk;
+    walk.seed = seed;
+    walk.duration_s = 300.0;
+    walk.crowd = 3;
+    const Episode e = s.Run(walk);
+    EXPECT_EQ(e.frame_count(), 9001u) << "seed " << seed;
+    EXPECT_EQ(e.planning_failures, 0) << "seed " << seed;
+    std::set<long> floors;
+    for (const Eigen::Vector3d& p : e.feet)
+      if (std::abs(p.y() - 0.15) < 1e-3 || std::abs(std::remainder(p.y(), 3.0)) < 1e-3)
+        floors.insert(std::lround(p.y() / 3.0));
+    EXPECT_GE(floors.size(), 3u) << "seed " << seed << ": floors reached in 300 s";
+  }
+}
+
+}  // namespace
+}  // namespace futureloc::sim
