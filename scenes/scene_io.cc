@@ -1,6 +1,7 @@
 #include "scenes/scene_io.h"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -303,7 +304,8 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
         // the building's floors: the covered part of that level and of every
         // level stairs or ramps join to it with as much covered floor (the
         // storeys above; not the terrain, not a roof), and the covered
-        // surfaces of no level that join them (the stairs' treads, landings).
+        // surfaces of no level that join two of them (the stairs' treads,
+        // landings).
         const bool whole = options.walk_level >= 0;
         std::vector<uint8_t> walked(levels.levels.size(), 0);
         uint64_t walked_bits = 0;
@@ -319,7 +321,11 @@ void DetectGround(std::vector<ImportedMesh>& meshes, const LoadOptions& options,
           if (whole) {
             if (on == static_cast<int>(*chosen)) is_ground[m][t] = 1;
           } else if (levels.triangle_covered[m][t]) {
-            if ((on >= 0 && walked[static_cast<size_t>(on)]) || (on < 0 && (levels.triangle_reach[m][t] & walked_bits)))
+            // Of no level: ground when it joins two walked floors (a stair's
+            // tread), so that a single storey keeps its plinths and low
+            // stages as the obstacles they were.
+            if ((on >= 0 && walked[static_cast<size_t>(on)]) ||
+                (on < 0 && std::popcount(levels.triangle_reach[m][t] & walked_bits) >= 2))
               is_ground[m][t] = 1;
           }
         });

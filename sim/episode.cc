@@ -95,10 +95,11 @@ class Simulation {
   // but the planner's margin only where it was checked; on stairs, where the
   // ground under a capsule changes tread by tread, a walker who stops between
   // two checks can stand where a plan may not start. It then plans from the
-  // nearest place within 0.3 m where one may, and steps there first.
+  // nearest place within 0.3 m where one may, and steps there first. (Only
+  // on maps of several layers: a map of one layer keeps its episodes.)
   PlanResult PlanFromHere(const Walker& w, const MapPoint& goal, const PlanOptions& plan) const {
     MapPoint from{w.position, w.layer};
-    if (!planner_.IsFree(w.position, w.layer)) {
+    if (layered_ && !planner_.IsFree(w.position, w.layer)) {
       for (int ring = 1; ring <= 6 && from.point == w.position; ++ring)
         for (int k = 0; k < 16; ++k) {
           const double angle = 2.0 * M_PI * k / 16.0, r = 0.05 * ring;
@@ -163,7 +164,10 @@ class Simulation {
   Destination ChooseDestination(Walker& w, LegIntent intent) {
     const IntentOptions& o = options_.intent;
     const WalkableMap& here = map_.layer(w.layer);
-    const int region = map_.Region(w.layer, here.Component(w.position));
+    int component = here.Component(w.position);
+    if (component < 0 && layered_)  // between two checked points on a staircase (PlanFromHere)
+      if (const auto near = here.Nearest(w.position, 0.3)) component = here.Component(*near);
+    const int region = map_.Region(w.layer, component);
     const bool turn_back = intent == LegIntent::kTurnBack;
     const bool want_ahead = !turn_back && w.rng.Bernoulli(o.ahead_probability);
     const double half_angle = DegToRad(o.ahead_half_angle_deg);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
+#include <utility>
 
 #include "core/log.h"
 #include "scenes/walkable_levels.h"
@@ -32,7 +34,7 @@ std::vector<MapLayer> SplitGroundIntoLayers(const scenes::Scene& scene, double c
   const size_t n = levels.levels.size();
   if (n < 2) return {};
   if (n > 64) {
-    LogWarning("scene '{}': {} walkable levels, more than the 64 the layered map holds; walked as one layer",
+    LogWarning("scene '{}': {} walkable levels, more than the 64 the layered map reads; walked as one layer",
                scene.info.family, n);
     return {};
   }
@@ -56,6 +58,16 @@ std::vector<MapLayer> SplitGroundIntoLayers(const scenes::Scene& scene, double c
     }
   }
   if (layer_levels.size() < 2) return {};
+  // Each layer is a ground grid and a walkable map of its own, and the
+  // portals compare every two: a bound on both (a 16-storey building).
+  constexpr size_t kMaxLayers = 16;
+  if (layer_levels.size() > kMaxLayers) {
+    LogWarning(
+        "scene '{}': {} layers of walkable levels over each other, more than the {} a walkable map holds; "
+        "walked as one layer",
+        scene.info.family, layer_levels.size(), kMaxLayers);
+    return {};
+  }
 
   uint32_t next_instance = 0;
   for (const scenes::Mesh& mesh : scene.meshes)
@@ -66,6 +78,7 @@ std::vector<MapLayer> SplitGroundIntoLayers(const scenes::Scene& scene, double c
     for (const size_t k : layer_levels[l]) {
       bits |= uint64_t{1} << k;
       layers[l].level_heights.push_back(levels.levels[k].height_m);
+      layers[l].level_components.push_back(levels.levels[k].component);
     }
     scenes::Scene& layer = layers[l].scene;
     layer.info = scene.info;
@@ -78,28 +91,42 @@ std::vector<MapLayer> SplitGroundIntoLayers(const scenes::Scene& scene, double c
     // Each ground mesh: its triangles of this layer stay ground (a level of
     // the layer, or of no level and connecting to one; what connects to no
     // level stays in the lowest layer), the rest become an obstacle.
+    // An obstacle instance fills each column from its lowest surface to its
+    // highest (scenes/ground_grid.h), so the other layers' ground becomes one
+    // obstacle per level (or per set of levels a surface of no level
+    // connects), never one per mesh: a mesh holding three floors would
+    // otherwise fill the storey between them.
     for (size_t g = 0; g < ground.size(); ++g) {
       const scenes::Mesh& mesh = *ground[g];
-      scenes::Mesh parts[2];
-      for (int part = 0; part < 2; ++part) {
-        parts[part].name = mesh.name;
-        parts[part].material = mesh.material;
-        parts[part].label = part ? scenes::PartLabel::kGround : scenes::PartLabel::kObstacle;
-        parts[part].instance_id = part ? mesh.instance_id : next_instance++;
-      }
+      scenes::Mesh walked;
+      walked.name = mesh.name;
+      walked.material = mesh.material;
+      walked.label = scenes::PartLabel::kGround;
+      walked.instance_id = mesh.instance_id;
+      std::map<std::pair<int, uint64_t>, scenes::Mesh> elsewhere;
       for (size_t t = 0; t < mesh.triangle_count(); ++t) {
         const int on = levels.triangle_level[g][t];
         const uint64_t reach = levels.triangle_reach[g][t];
         const bool here = on >= 0 ? layer_of_level[static_cast<size_t>(on)] == static_cast<int>(l)
                                   : ((reach & bits) != 0 || (reach == 0 && l == 0));
-        scenes::Mesh& target = parts[here ? 1 : 0];
+        scenes::Mesh* target = &walked;
+        if (!here) {
+          auto [it, added] = elsewhere.try_emplace({on, on >= 0 ? 0 : reach});
+          if (added) {
+            it->second.name = mesh.name;
+            it->second.material = mesh.material;
+            it->second.label = scenes::PartLabel::kObstacle;
+            it->second.instance_id = next_instance++;
+          }
+          target = &it->second;
+        }
         for (int k = 0; k < 3; ++k) {
-          target.indices.push_back(static_cast<uint32_t>(target.positions.size()));
-          target.positions.push_back(mesh.positions[mesh.indices[3 * t + k]]);
+          target->indices.push_back(static_cast<uint32_t>(target->positions.size()));
+          target->positions.push_back(mesh.positions[mesh.indices[3 * t + k]]);
         }
       }
-      for (scenes::Mesh& part : parts)
-        if (part.triangle_count() > 0) layer.meshes.push_back(std::move(part));
+      if (walked.triangle_count() > 0) layer.meshes.push_back(std::move(walked));
+      for (auto& [key, part] : elsewhere) layer.meshes.push_back(std::move(part));
     }
   }
   return layers;

@@ -18,6 +18,7 @@ namespace futureloc::sim {
 struct MapLayer {
   scenes::Scene scene;                // the scene with this layer's ground only
   std::vector<double> level_heights;  // of the levels it holds, lowest first
+  std::vector<int> level_components;  // their joined sets (scenes::WalkableLevel::component)
 };
 
 // The layers of `scene`, lowest first; empty when its ground fits one 2D map

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "sim/map_layers.h"
 
 namespace futureloc::sim {
@@ -71,19 +72,52 @@ WalkableMap::WalkableMap(const scenes::Scene& scene, const CollisionWorld& world
     Build(scene, world);
   } else {
     Build(layers[0].scene, world);
-    for (size_t k = 1; k < layers.size(); ++k)
-      upper_layers_.push_back(
-          std::unique_ptr<WalkableMap>(new WalkableMap(OneLayer{}, layers[k].scene, world, options_)));
-    for (MapLayer& layer : layers) level_heights_.push_back(std::move(layer.level_heights));
+    level_heights_.push_back(std::move(layers[0].level_heights));
+    std::vector<std::vector<int>> joined_sets = {layers[0].level_components};
+    for (size_t k = 1; k < layers.size(); ++k) {
+      // A layer where nobody can stand (floors too cluttered, too small for
+      // the capsule) is left out; the others are walked.
+      try {
+        upper_layers_.push_back(
+            std::unique_ptr<WalkableMap>(new WalkableMap(OneLayer{}, layers[k].scene, world, options_)));
+        level_heights_.push_back(std::move(layers[k].level_heights));
+        joined_sets.push_back(layers[k].level_components);
+      } catch (const InputError& e) {
+        LogWarning("scene '{}': the storey at {:.2f} m is left out: {}", scene.info.family,
+                   layers[k].level_heights.front(), e.what());
+      }
+    }
+    JoinLayers(&world);
+    // Floors the level finder joins (stairs a person can climb) that the
+    // layers do not: say so, since walkers then stay on their side. Flights
+    // stacked directly over one another (a stair core) do this: the middle
+    // storey's layer holds both and keeps the upper (docs/sim.md).
+    for (int a = 0; a < layer_count(); ++a)
+      for (int b = a + 1; b < layer_count(); ++b) {
+        const auto& sets_a = joined_sets[static_cast<size_t>(a)];
+        const auto& sets_b = joined_sets[static_cast<size_t>(b)];
+        const bool joined = std::any_of(sets_a.begin(), sets_a.end(), [&](int set) {
+          return std::find(sets_b.begin(), sets_b.end(), set) != sets_b.end();
+        });
+        const int region_a = Region(a, layer(a).largest_component()),
+                  region_b = Region(b, layer(b).largest_component());
+        if (joined && region_a != region_b)
+          LogWarning(
+              "scene '{}': the floors at {:.2f} m and {:.2f} m are joined by stairs or ramps that the walkable map "
+              "cannot walk (flights stacked over one another?); walkers stay on either side",
+              scene.info.family, level_heights_[static_cast<size_t>(a)].front(),
+              level_heights_[static_cast<size_t>(b)].front());
+      }
+    return;
   }
-  JoinLayers();
+  JoinLayers(&world);
 }
 
 WalkableMap::WalkableMap(OneLayer, const scenes::Scene& scene, const CollisionWorld& world,
                          const WalkableMapOptions& options)
     : options_(options) {
   Build(scene, world);
-  JoinLayers();  // one layer: each component its own region
+  JoinLayers(nullptr);  // one layer: each component its own region
 }
 
 WalkableMap::~WalkableMap() = default;
@@ -369,7 +403,7 @@ double WalkableMap::TotalWalkableArea() const {
 
 // Portals between every two layers and the regions they make. With one
 // layer, every component is its own region.
-void WalkableMap::JoinLayers() {
+void WalkableMap::JoinLayers(const CollisionWorld* world) {
   const int layers = layer_count();
   // Union-find over (layer, component), numbered layer by layer.
   std::vector<int> first(static_cast<size_t>(layers) + 1, 0);
@@ -429,11 +463,25 @@ void WalkableMap::JoinLayers() {
         };
         for (const size_t i : group) mean += centre_of(i);
         mean /= static_cast<double>(group.size());
-        size_t best = group.front();
-        for (const size_t i : group)
-          if ((centre_of(i) - mean).squaredNorm() < (centre_of(best) - mean).squaredNorm() - 1e-12 ||
-              ((centre_of(i) - mean).squaredNorm() <= (centre_of(best) - mean).squaredNorm() + 1e-12 && i < best))
-            best = i;
+        // The portal: the cell nearest the middle where a person can stand
+        // on both layers as the planner judges it (the margin over the
+        // radius, Bullet where the clearance is marginal), so that every
+        // stretch of a plan can end and start there.
+        std::sort(group.begin(), group.end(), [&](size_t x, size_t y) {
+          const double dx = (centre_of(x) - mean).squaredNorm(), dy = (centre_of(y) - mean).squaredNorm();
+          return dx < dy || (dx == dy && x < y);
+        });
+        const double radius = options_.radius_m + options_.margin_m;
+        const auto free_on = [&](const WalkableMap& map, const Eigen::Vector2d& p) {
+          if (map.Clearance(p) - radius >= 2.0 * options_.cell_m) return true;
+          return world != nullptr && world->CapsuleFree({p.x(), map.GroundHeight(p), p.y()}, radius, options_.height_m,
+                                                        options_.step_height_m);
+        };
+        const auto chosen = std::find_if(group.begin(), group.end(), [&](size_t i) {
+          return free_on(map_a, centre_of(i)) && free_on(map_b, centre_of(i));
+        });
+        if (chosen == group.end()) continue;  // nowhere to stand on both: no portal here
+        const size_t best = *chosen;
         LayerPortal portal;
         portal.point = centre_of(best);
         portal.ground_m = grid.ground_height[best];

@@ -124,7 +124,7 @@ class WalkableMap {
   struct OneLayer {};
   WalkableMap(OneLayer, const scenes::Scene& scene, const CollisionWorld& world, const WalkableMapOptions& options);
   void Build(const scenes::Scene& scene, const CollisionWorld& world);
-  void JoinLayers();
+  void JoinLayers(const CollisionWorld* world);  // world: to check portals (none for one layer)
 
   WalkableMapOptions options_;
   scenes::GroundGrid grid_;

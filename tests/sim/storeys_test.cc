@@ -64,6 +64,51 @@ TEST(Storeys, TheHouseIsTwoLayersJoinedOnItsStairs) {
   EXPECT_EQ(House(no_stairs).map->layer_count(), 1);
 }
 
+// A house whose floors and stairs are one ground mesh (as an export that
+// merges by material gives them) is layered the same way: one layer's
+// other floors must not become one obstacle filling the storeys between.
+TEST(Storeys, FloorsInOneGroundMeshAreLayeredToo) {
+  testing::HouseOptions three;
+  three.upper_storeys = 2;
+  const auto path = testing::ScratchDir() / "house.gltf";
+  testing::WriteTwoStoreyHouse(path, three);
+  scenes::LoadOptions options;
+  options.environment = scenes::Environment::kIndoor;
+  scenes::Scene scene = scenes::LoadScene(path, options);
+  scenes::Mesh ground;
+  std::vector<scenes::Mesh> others;
+  for (scenes::Mesh& mesh : scene.meshes) {
+    if (mesh.label != scenes::PartLabel::kGround) {
+      others.push_back(std::move(mesh));
+      continue;
+    }
+    if (ground.positions.empty()) {
+      ground.name = "ground";
+      ground.label = mesh.label;
+      ground.instance_id = mesh.instance_id;
+      ground.material = mesh.material;
+    }
+    const auto base = static_cast<uint32_t>(ground.positions.size());
+    ground.positions.insert(ground.positions.end(), mesh.positions.begin(), mesh.positions.end());
+    for (const uint32_t index : mesh.indices) ground.indices.push_back(base + index);
+  }
+  scene.meshes = std::move(others);
+  scene.meshes.push_back(std::move(ground));
+  const SimSetup s(std::move(scene));
+  ASSERT_EQ(s.map->layer_count(), 3);
+  EXPECT_EQ(s.map->region_count(), 1);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(s.map->layer(k).IsWalkable({2.0, -1.0})) << "layer " << k;
+    EXPECT_NEAR(s.map->layer(k).GroundHeight({2.0, -1.0}), k == 0 ? 0.15 : 3.0 * k, 1e-3) << "layer " << k;
+  }
+  const Planner planner(*s.map, *s.world);
+  PlanOptions plan_options;
+  plan_options.seed = 4;
+  const PlanResult plan = planner.Plan(MapPoint{{2.0, -1.0}, 0}, MapPoint{{2.0, -1.0}, 2}, plan_options);
+  ASSERT_TRUE(plan.solved()) << plan.message;
+  EXPECT_EQ(plan.layers.back(), 2);
+}
+
 // Along a plan, every 5 cm, the ground under the walker rises or falls by
 // at most a riser; returns the heights.
 std::vector<double> GroundAlong(const WalkableMap& map, const PlanResult& plan) {
