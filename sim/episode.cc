@@ -119,6 +119,38 @@ class Simulation {
     return result;
   }
 
+  // Whether a crowd member's path sets off towards the wearer within a
+  // metre on the same floor (its first half metre within 60 degrees of
+  // them). On a staircase nobody can pass (the walkable strip of a 1 m
+  // flight is narrower than two bodies), and the wearer and the crowd do not
+  // brush past each other: a crowd member that turns back from the wearer,
+  // or leaves after standing blocked, must take a way that does not go
+  // through the wearer, or both would stand there for good. The wearer goes
+  // first, as when two meet head on. (Only on maps of several layers, for
+  // now: docs/sim.md.)
+  bool SetsOffIntoTheWearer(const Walker& w, const std::vector<Eigen::Vector2d>& path) const {
+    if (everyone_ == nullptr || w.priority == 0 || path.size() < 2) return false;
+    Eigen::Vector2d ahead = path.back();
+    double left = 0.5;
+    for (size_t i = 1; i < path.size(); ++i) {
+      const double length = (path[i] - path[i - 1]).norm();
+      if (length >= left) {
+        ahead = path[i - 1] + (path[i] - path[i - 1]) * (left / length);
+        break;
+      }
+      left -= length;
+    }
+    const Eigen::Vector2d way = ahead - w.position;
+    if (way.norm() < 1e-6) return false;
+    for (const Walker* other : *everyone_) {
+      if (other->priority != 0 || !SameFloor(w, *other)) continue;
+      const Eigen::Vector2d to = other->position - w.position;
+      if (to.norm() < 1.0 && way.dot(to) > 0.5 * way.norm() * to.norm()) return true;
+    }
+    return false;
+  }
+  void SetEveryone(const std::vector<const Walker*>* everyone) { everyone_ = everyone; }
+
   // Picks a destination and plans to it; false after max_leg_attempts failures.
   bool StartLeg(Walker& w, double now, int& failures, LegIntent intent = LegIntent::kNext) {
     for (int attempt = 0; attempt < options_.max_leg_attempts; ++attempt) {
@@ -130,6 +162,13 @@ class Simulation {
         ++failures;
         LogDebug("planning from ({:.1f}, {:.1f}) to {} ({:.1f}, {:.1f}): {}: {}", w.position.x(), w.position.y(),
                  target.kind, target.point.x(), target.point.y(), PlanStatusName(result.status), result.message);
+        continue;
+      }
+      // Someone of the crowd turning back from the wearer, or leaving after
+      // standing blocked by it: not through the wearer.
+      if ((intent == LegIntent::kTurnBack || w.blocked_s > 0.0) && layered_ && SetsOffIntoTheWearer(w, result.path)) {
+        LogDebug("walker {} at ({:.1f}, {:.1f}): the way to {} ({:.1f}, {:.1f}) goes through the wearer", w.priority,
+                 w.position.x(), w.position.y(), target.kind, target.point.x(), target.point.y());
         continue;
       }
       w.follower = PathFollower(result.path, LimitsFor(w), 0.0);
@@ -232,7 +271,13 @@ class Simulation {
   // speed-density relation for the local crowd.
   double YieldCap(const Walker& w, const std::vector<const Walker*>& everyone) const {
     double cap = std::numeric_limits<double>::infinity();
-    const Eigen::Vector2d t = w.heading_vector;
+    // Ahead along the heading; on a map of several layers, along the path
+    // where one is walked, since the heading lags while standing: a walker
+    // that turned back from someone at the foot of a flight would otherwise
+    // yield for good to the one now behind it. (The same holds on one layer;
+    // kept as it was there for now, docs/sim.md.)
+    const Eigen::Vector2d t =
+        layered_ && w.walking && w.follower.tangent().norm() > 1e-9 ? w.follower.tangent() : w.heading_vector;
     int near = 0;
     for (const Walker* other : everyone) {
       if (other == &w || !SameFloor(w, *other)) continue;
@@ -595,6 +640,7 @@ class Simulation {
   const EpisodeOptions& options_;
   Planner planner_;
   bool layered_ = false;
+  const std::vector<const Walker*>* everyone_ = nullptr;  // for turn-backs (SetsOffIntoSomeone)
   std::vector<Destination> destinations_;
 };
 
@@ -722,6 +768,7 @@ Episode SimulateEpisode(const scenes::Scene& scene, const CollisionWorld& world,
   std::vector<const Walker*> everyone;
   for (const Walker& w : crowd) everyone.push_back(&w);
   everyone.push_back(&wearer);
+  sim.SetEveryone(&everyone);
   for (size_t f = 0; f < frames; ++f) {
     const double now = static_cast<double>(f) * dt;
     if (f > 0) {

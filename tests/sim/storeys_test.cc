@@ -161,6 +161,17 @@ TEST(Storeys, APlanFromOneFloorToTheOtherClimbsTheStairs) {
   EXPECT_EQ(no_layer.status, PlanStatus::kInvalidGoal);
 }
 
+// The longest time (s) the feet spend between the floors in one go.
+double LongestOnStairsS(const std::vector<Eigen::Vector3d>& feet, double rate_hz) {
+  size_t run = 0, longest = 0;
+  for (const Eigen::Vector3d& p : feet) {
+    const bool between = !(std::abs(p.y() - 0.15) < 1e-3 || std::abs(p.y() - 3.0) < 1e-3);
+    run = between ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return static_cast<double>(longest) / rate_hz;
+}
+
 TEST(Storeys, OneWalkReachesBothFloorsAndNeverLeavesTheGround) {
   const SimSetup s = House();
   EpisodeOptions options;
@@ -193,6 +204,15 @@ TEST(Storeys, OneWalkReachesBothFloorsAndNeverLeavesTheGround) {
   EXPECT_GT(ground_floor, 300u) << "frames on the ground floor";
   EXPECT_GT(first_floor, 300u) << "frames on the first floor";
   EXPECT_GT(stairs, 30u) << "frames on the stairs";
+  // Nobody is stuck on the stairs: a standoff there (no room to pass) is
+  // resolved by turning back the other way, not by turning back into the
+  // other for good.
+  EXPECT_LT(LongestOnStairsS(e.feet, e.rate_hz), 20.0);
+  EpisodeOptions two = options;
+  two.seed = 0;
+  two.duration_s = 120.0;
+  two.crowd = 2;
+  EXPECT_LT(LongestOnStairsS(s.Run(two).feet, two.rate_hz), 20.0) << "seed 0, crowd of 2";
   // The same seed gives the same walk.
   EXPECT_EQ(EpisodeToJson(s.Run(options)), EpisodeToJson(e));
 }
