@@ -83,7 +83,7 @@ void BM_PlanQuery(benchmark::State& state) {
 }
 
 // One simulated minute per iteration, at 30 Hz, with `crowd` others, seeds 0, 1, ...
-void SimulateMinutes(benchmark::State& state, const Fixture& f, int crowd) {
+void SimulateMinutes(benchmark::State& state, const Fixture& f, int crowd, const std::string& scene) {
   uint64_t seed = 0;
   for (auto _ : state) {
     sim::EpisodeOptions options;
@@ -92,12 +92,11 @@ void SimulateMinutes(benchmark::State& state, const Fixture& f, int crowd) {
     options.crowd = crowd;
     benchmark::DoNotOptimize(sim::SimulateEpisode(f.scene, *f.world, *f.map, options));
   }
+  state.SetLabel(scene + ", 30 Hz, crowd of " + std::to_string(crowd));
 }
 
 void BM_EpisodeMinute(benchmark::State& state) {
-  const Fixture& f = Get(state.range(0));
-  SimulateMinutes(state, f, 8);
-  state.SetLabel(scenes::Families()[static_cast<size_t>(state.range(0))].name + ", 30 Hz, crowd of 8");
+  SimulateMinutes(state, Get(state.range(0)), 8, scenes::Families()[static_cast<size_t>(state.range(0))].name);
 }
 
 void BM_WalkableMap(benchmark::State& state) {
@@ -246,8 +245,7 @@ void BM_StoreysPlan(benchmark::State& state) {
 }
 
 void BM_StoreysEpisodeMinute(benchmark::State& state) {
-  SimulateMinutes(state, House(state.range(0)), 3);
-  state.SetLabel(StoreysLabel(state.range(0)) + ", 30 Hz, crowd of 3");
+  SimulateMinutes(state, House(state.range(0)), 3, StoreysLabel(state.range(0)));
 }
 
 void PlannerArgs(benchmark::internal::Benchmark* b) {
