@@ -77,9 +77,10 @@ class Simulation {
     return !layered_ || !(std::abs(a.ground_m - b.ground_m) >= 1.0);
   }
   // Where the walker stands now: its layer from the path, its ground there.
+  // (The ground is read only where SameFloor reads it: on maps of several layers.)
   void SettleLayer(Walker& w) const {
     w.layer = w.LayerAtArc(w.follower.arc_length());
-    w.ground_m = map_.layer(w.layer).GroundHeight(w.position);
+    if (layered_) w.ground_m = map_.layer(w.layer).GroundHeight(w.position);
   }
 
   const std::vector<Destination>& destinations() const { return destinations_; }

@@ -282,12 +282,13 @@ double WalkableMap::GroundHeight(const Eigen::Vector2d& p) const {
   return CellOf(p, c, r) ? grid_.ground_height[grid_.Index(c, r)] : std::numeric_limits<double>::quiet_NaN();
 }
 
-Eigen::Vector2d WalkableMap::WalkableCellCenter(size_t k) const {
-  const size_t i = walkable_cells_.at(k);
+Eigen::Vector2d WalkableMap::CentreOfCell(size_t i) const {
   const Eigen::Vector2f centre = grid_.CellCenter(static_cast<int>(i % static_cast<size_t>(grid_.cols)),
                                                   static_cast<int>(i / static_cast<size_t>(grid_.cols)));
   return {centre.x(), centre.y()};
 }
+
+Eigen::Vector2d WalkableMap::WalkableCellCenter(size_t k) const { return CentreOfCell(walkable_cells_.at(k)); }
 
 double WalkableMap::WalkableArea() const {
   return static_cast<double>(walkable_cells_.size()) * grid_.cell * grid_.cell;
@@ -387,10 +388,7 @@ std::optional<MapPoint> WalkableMap::SampleRegion(Rng& rng, int region) const {
       pick -= cells.size();
       continue;
     }
-    const size_t i = cells[pick];
-    const Eigen::Vector2f centre = map.grid_.CellCenter(static_cast<int>(i % static_cast<size_t>(map.grid_.cols)),
-                                                        static_cast<int>(i / static_cast<size_t>(map.grid_.cols)));
-    return MapPoint{Eigen::Vector2d(centre.x(), centre.y()), k};
+    return MapPoint{map.CentreOfCell(cells[pick]), k};
   }
   return std::nullopt;
 }
@@ -425,9 +423,7 @@ void WalkableMap::JoinLayers(const CollisionWorld* world) {
       const scenes::GroundGrid& grid = map_a.grid_;
       std::vector<int> shared(grid.state.size(), -1);  // component of map_b, or -1
       for (const size_t i : map_a.walkable_cells_) {
-        const Eigen::Vector2f c = grid.CellCenter(static_cast<int>(i % static_cast<size_t>(grid.cols)),
-                                                  static_cast<int>(i / static_cast<size_t>(grid.cols)));
-        const Eigen::Vector2d p(c.x(), c.y());
+        const Eigen::Vector2d p = map_a.CentreOfCell(i);
         const int component_b = map_b.Component(p);
         if (component_b >= 0 && std::abs(map_b.GroundHeight(p) - grid.ground_height[i]) < 0.05) {
           shared[i] = component_b;
@@ -456,11 +452,7 @@ void WalkableMap::JoinLayers(const CollisionWorld* world) {
           }
         }
         Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-        const auto centre_of = [&](size_t i) {
-          const Eigen::Vector2f c = grid.CellCenter(static_cast<int>(i % static_cast<size_t>(grid.cols)),
-                                                    static_cast<int>(i / static_cast<size_t>(grid.cols)));
-          return Eigen::Vector2d(c.x(), c.y());
-        };
+        const auto centre_of = [&](size_t i) { return map_a.CentreOfCell(i); };
         for (const size_t i : group) mean += centre_of(i);
         mean /= static_cast<double>(group.size());
         // The portal: the cell nearest the middle where a person can stand

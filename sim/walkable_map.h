@@ -124,7 +124,9 @@ class WalkableMap {
   struct OneLayer {};
   WalkableMap(OneLayer, const scenes::Scene& scene, const CollisionWorld& world, const WalkableMapOptions& options);
   void Build(const scenes::Scene& scene, const CollisionWorld& world);
-  void JoinLayers(const CollisionWorld* world);  // world: to check portals (none for one layer)
+  void JoinLayers(const CollisionWorld* world);
+  Eigen::Vector2d CentreOfCell(
+      size_t i) const;  // of grid cell i (row-major)  // world: to check portals (none for one layer)
 
   WalkableMapOptions options_;
   scenes::GroundGrid grid_;
