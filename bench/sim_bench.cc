@@ -105,6 +105,55 @@ void BM_WalkableMap(benchmark::State& state) {
   state.SetLabel(scenes::Families()[static_cast<size_t>(state.range(0))].name);
 }
 
+// The plausible futures of every corpus frame (2 Hz) of `episode`, timed;
+// their counts, and on a map of several layers the share of frames with a
+// future that ends on another layer than the wearer's.
+void MeasureFutures(benchmark::State& state, const sim::WalkableMap& map, const sim::Episode& episode,
+                    const sim::PlausibleFuturePlanner& planner) {
+  const sim::PlausibleFutureOptions options;
+  std::vector<double> ms;
+  double futures = 0, classes = 0;
+  size_t frames = 0, other_floor = 0;
+  for (auto _ : state) {
+    for (size_t step = 0; step + 451 < episode.frame_count(); step += 15) {
+      const sim::WearerState wearer = sim::WearerStateAt(episode, step, &map);
+      std::vector<Eigen::Vector2d> truth;
+      std::vector<int> layers;
+      for (size_t j = 1; j <= 30; ++j) {
+        truth.emplace_back(episode.feet[step + 15 * j].x(), episode.feet[step + 15 * j].z());
+        layers.push_back(map.LayerAt(episode.feet[step + 15 * j]));
+      }
+      const auto start = std::chrono::steady_clock::now();
+      const std::vector<sim::PlannedFuture> set = planner.Futures(wearer, truth, 2.0, step, options, layers);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      futures += static_cast<double>(set.size());
+      int most = 0;
+      bool elsewhere = false;
+      // Another floor: the future's end more than 2 m above or below the wearer's ground.
+      const double ground = map.layer(wearer.layer).GroundHeight(wearer.position);
+      for (const sim::PlannedFuture& future : set) {
+        most = std::max(most, future.route_class + 1);
+        elsewhere =
+            elsewhere || (&future != &set.front() &&
+                          std::abs(map.layer(future.layers.back()).GroundHeight(future.points.back()) - ground) > 2.0);
+      }
+      classes += most;
+      other_floor += elsewhere;
+      ++frames;
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  double total = 0.0;
+  for (const double m : ms) total += m;
+  state.counters["mean_ms_per_frame"] = total / static_cast<double>(ms.size());
+  state.counters["median_ms_per_frame"] = ms[ms.size() / 2];
+  state.counters["p90_ms_per_frame"] = ms[ms.size() * 9 / 10];
+  state.counters["futures_per_frame"] = futures / static_cast<double>(frames);
+  state.counters["classes_per_frame"] = classes / static_cast<double>(frames);
+  if (map.layer_count() > 1)
+    state.counters["share_other_floor"] = static_cast<double>(other_floor) / static_cast<double>(frames);
+}
+
 // A corpus frame's plausible futures (the defaults: 8 kept, 1 m apart, 4
 // random points per side) at every corpus frame (2 Hz) of a 120 s episode,
 // and, on its first 10 frames, the alternative: one RRTConnect query from
@@ -121,26 +170,7 @@ void BM_PlausibleFutures(benchmark::State& state) {
   const sim::PlausibleFuturePlanner planner(*f.world, *f.map, destinations, behaviour);
   const double build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - build_start).count();
-  const sim::PlausibleFutureOptions options;
-  std::vector<double> ms;
-  double futures = 0, classes = 0;
-  size_t frames = 0;
-  for (auto _ : state) {
-    for (size_t step = 0; step + 451 < episode.frame_count(); step += 15) {
-      const sim::WearerState wearer = sim::WearerStateAt(episode, step);
-      std::vector<Eigen::Vector2d> truth;
-      for (size_t j = 1; j <= 30; ++j)
-        truth.emplace_back(episode.feet[step + 15 * j].x(), episode.feet[step + 15 * j].z());
-      const auto start = std::chrono::steady_clock::now();
-      const std::vector<sim::PlannedFuture> set = planner.Futures(wearer, truth, 2.0, step, options);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-      futures += static_cast<double>(set.size());
-      int most = 0;
-      for (const sim::PlannedFuture& future : set) most = std::max(most, future.route_class + 1);
-      classes += most;
-      ++frames;
-    }
-  }
+  MeasureFutures(state, *f.map, episode, planner);
   // The alternative, on the first 10 frames.
   const sim::Planner ompl(*f.map, *f.world);
   double ompl_ms = 0.0;
@@ -156,15 +186,6 @@ void BM_PlausibleFutures(benchmark::State& state) {
     }
     ompl_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
-  std::vector<double> sorted = ms;
-  std::sort(sorted.begin(), sorted.end());
-  double total = 0.0;
-  for (const double m : ms) total += m;
-  state.counters["mean_ms_per_frame"] = total / static_cast<double>(ms.size());
-  state.counters["median_ms_per_frame"] = sorted[sorted.size() / 2];
-  state.counters["p90_ms_per_frame"] = sorted[sorted.size() * 9 / 10];
-  state.counters["futures_per_frame"] = futures / static_cast<double>(frames);
-  state.counters["classes_per_frame"] = classes / static_cast<double>(frames);
   state.counters["graph_build_ms"] = build_ms;
   state.counters["destinations"] = static_cast<double>(destinations.size());
   state.counters["ompl_ms_per_frame"] = ompl_frames ? ompl_ms / static_cast<double>(ompl_frames) : 0.0;
@@ -172,16 +193,18 @@ void BM_PlausibleFutures(benchmark::State& state) {
 }
 
 // The test house (tests/test_utility/two_storey_house.h) with
-// `upper_storeys` storeys above its ground floor, imported as an indoor
-// scene (its floors and stairs), with its world and layered map.
-Fixture& House(int64_t upper_storeys) {
-  static std::map<int64_t, std::unique_ptr<Fixture>> cache;
-  auto& slot = cache[upper_storeys];
+// `upper_storeys` storeys above its ground floor, its flights on alternate
+// walls or stacked in a stair core, imported as an indoor scene (its floors
+// and stairs), with its world and layered map.
+Fixture& House(int64_t upper_storeys, bool stair_core) {
+  static std::map<std::pair<int64_t, bool>, std::unique_ptr<Fixture>> cache;
+  auto& slot = cache[{upper_storeys, stair_core}];
   if (!slot) {
     const auto path =
         std::filesystem::temp_directory_path() / ("futureloc-bench-house-" + std::to_string(::getpid()) + ".gltf");
     futureloc::testing::HouseOptions house;
     house.upper_storeys = static_cast<int>(upper_storeys);
+    house.stair_core = stair_core;
     futureloc::testing::WriteTwoStoreyHouse(path, house);
     scenes::LoadOptions options;
     options.environment = scenes::Environment::kIndoor;
@@ -194,10 +217,14 @@ Fixture& House(int64_t upper_storeys) {
   return *slot;
 }
 
-std::string StoreysLabel(int64_t upper_storeys) { return std::to_string(upper_storeys + 1) + " storeys"; }
+// Arguments: the storeys above the ground floor, and 1 for a stair core.
+Fixture& House(const benchmark::State& state) { return House(state.range(0), state.range(1) != 0); }
+std::string StoreysLabel(const benchmark::State& state) {
+  return std::to_string(state.range(0) + 1) + " storeys" + (state.range(1) != 0 ? ", stair core" : "");
+}
 
 void BM_StoreysMap(benchmark::State& state) {
-  Fixture& f = House(state.range(0));
+  Fixture& f = House(state);
   int layers = 0;
   size_t portals = 0;
   for (auto _ : state) {
@@ -208,13 +235,13 @@ void BM_StoreysMap(benchmark::State& state) {
   }
   state.counters["layers"] = layers;
   state.counters["portals"] = static_cast<double>(portals);
-  state.SetLabel(StoreysLabel(state.range(0)));
+  state.SetLabel(StoreysLabel(state));
 }
 
 // 40 queries between random places of the house (8 m apart or more, any
 // storeys), each planned across layers.
 void BM_StoreysPlan(benchmark::State& state) {
-  Fixture& f = House(state.range(0));
+  Fixture& f = House(state);
   const sim::Planner planner(*f.map, *f.world);
   std::vector<std::pair<sim::MapPoint, sim::MapPoint>> queries;
   Rng rng(99);
@@ -241,11 +268,26 @@ void BM_StoreysPlan(benchmark::State& state) {
   state.counters["p90_ms"] = ms[ms.size() * 9 / 10];
   state.counters["failed"] = failed;
   state.counters["across_storeys"] = across;
-  state.SetLabel(StoreysLabel(state.range(0)));
+  state.SetLabel(StoreysLabel(state));
 }
 
-void BM_StoreysEpisodeMinute(benchmark::State& state) {
-  SimulateMinutes(state, House(state.range(0)), 3, StoreysLabel(state.range(0)));
+void BM_StoreysEpisodeMinute(benchmark::State& state) { SimulateMinutes(state, House(state), 3, StoreysLabel(state)); }
+
+// The plausible futures of a 120 s walk with three others, over every storey.
+void BM_StoreysPlausibleFutures(benchmark::State& state) {
+  Fixture& f = House(state);
+  sim::EpisodeOptions behaviour;
+  behaviour.seed = 11;
+  behaviour.duration_s = 120.0;
+  behaviour.crowd = 3;
+  const sim::Episode episode = sim::SimulateEpisode(f.scene, *f.world, *f.map, behaviour);
+  const sim::PlausibleFuturePlanner planner(*f.world, *f.map, sim::SceneDestinations(f.scene, *f.map), behaviour);
+  MeasureFutures(state, *f.map, episode, planner);
+  state.SetLabel(StoreysLabel(state));
+}
+
+void StoreysArgs(benchmark::internal::Benchmark* b) {
+  b->Args({1, 0})->Args({3, 0})->Args({2, 1})->Args({5, 1})->Unit(benchmark::kMillisecond);
 }
 
 void PlannerArgs(benchmark::internal::Benchmark* b) {
@@ -262,9 +304,10 @@ BENCHMARK(BM_PlanQuery)->Apply(PlannerArgs);
 BENCHMARK(BM_EpisodeMinute)->Apply(FamilyArgs)->Iterations(2);
 BENCHMARK(BM_WalkableMap)->Apply(FamilyArgs)->Iterations(2);
 BENCHMARK(BM_PlausibleFutures)->Apply(FamilyArgs)->Iterations(1);
-BENCHMARK(BM_StoreysMap)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_StoreysPlan)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_StoreysEpisodeMinute)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_StoreysMap)->Apply(StoreysArgs)->Iterations(3);
+BENCHMARK(BM_StoreysPlan)->Apply(StoreysArgs)->Iterations(1);
+BENCHMARK(BM_StoreysEpisodeMinute)->Apply(StoreysArgs)->Iterations(2);
+BENCHMARK(BM_StoreysPlausibleFutures)->Apply(StoreysArgs)->Iterations(1);
 
 }  // namespace
 

@@ -55,17 +55,21 @@ void CrowdAt(const sim::Episode& episode, size_t step, bool several_floors, std:
 
 // The frame's plausible futures (sim/plausible_futures.h) in the record's
 // three frames: the true future first, as the record holds it; the others'
-// feet on the ground of `map`, the layer the wearer stands on (the others
-// stay on it: docs/sim.md, "Several storeys").
+// feet on the ground of the layer of `map` each point lies on (up or down
+// the stairs where a future takes them: docs/sim.md, "Several storeys").
 predictor::PlausibleFutureSet PlausibleFuturesAt(const sim::PlausibleFuturePlanner& planner,
                                                  const sim::WalkableMap& map, const sim::Episode& episode, size_t step,
                                                  const FrameInputs& inputs, const FrameProducts& products,
                                                  const sim::PlausibleFutureOptions& options, uint64_t seed) {
-  const sim::WearerState state = sim::WearerStateAt(episode, step);
+  const sim::WearerState state = sim::WearerStateAt(episode, step, &map);
   std::vector<Eigen::Vector2d> truth;
-  for (const Eigen::Vector3d& p : inputs.future_world) truth.emplace_back(p.x(), p.z());
+  std::vector<int> truth_layers;
+  for (const Eigen::Vector3d& p : inputs.future_world) {
+    truth.emplace_back(p.x(), p.z());
+    truth_layers.push_back(map.LayerAt(p));
+  }
   const std::vector<sim::PlannedFuture> planned =
-      planner.Futures(state, truth, predictor::kTrajectoryRateHz, seed, options);
+      planner.Futures(state, truth, predictor::kTrajectoryRateHz, seed, options, truth_layers);
 
   predictor::PlausibleFutureSet set;
   set.true_index = 0;
@@ -80,9 +84,12 @@ predictor::PlausibleFutureSet PlausibleFuturesAt(const sim::PlausibleFuturePlann
       future.camera = products.future_camera;
       future.ego = products.future_ego;
     } else {
-      for (const Eigen::Vector2d& p : planned[i].points) {
-        const double ground = map.GroundHeight(p);
-        future.world.emplace_back(p.x(), std::isfinite(ground) ? ground : inputs.feet_world.y(), p.y());
+      for (size_t k = 0; k < planned[i].points.size(); ++k) {
+        const Eigen::Vector2d& p = planned[i].points[k];
+        const double ground = map.layer(planned[i].layers[k]).GroundHeight(p);
+        // Off the ground (a smoothed corner): the height of the point before, on its floor.
+        const double before = k > 0 ? future.world.back().y() : inputs.feet_world.y();
+        future.world.emplace_back(p.x(), std::isfinite(ground) ? ground : before, p.y());
         future.camera.push_back(camera_from_world * future.world.back());
       }
       future.ego = predictor::FutureInEgoFrame(future.world, inputs.world_from_camera, products.true_frame,
@@ -140,8 +147,8 @@ struct UnitGenerator::State {
   std::unique_ptr<scenes::Scene> scene;
   std::unique_ptr<sim::CollisionWorld> world;
   std::unique_ptr<sim::WalkableMap> map;
-  // When the config keeps plausible futures: one planner per map layer.
-  std::vector<std::unique_ptr<sim::PlausibleFuturePlanner>> futures;
+  // When the config keeps plausible futures: their planner, over every layer of the map.
+  std::unique_ptr<sim::PlausibleFuturePlanner> futures;
   std::unique_ptr<render::StereoRenderer> renderer;
   std::string renderer_scene;
   // External scenes as imported, by index: each is imported once per
@@ -161,7 +168,7 @@ struct UnitGenerator::State {
 
 void UnitGenerator::State::PrepareScene(const CorpusUnit& unit) {
   if (scene_name != unit.scene_name()) {
-    futures.clear();
+    futures.reset();
     scene.reset();
     map.reset();
     world.reset();
@@ -181,16 +188,9 @@ void UnitGenerator::State::PrepareScene(const CorpusUnit& unit) {
     } catch (const InputError& e) {
       throw InputError(unit.name(), e.what());
     }
-    if (config.futures_count > 0) {
-      const std::vector<sim::Destination> destinations = sim::SceneDestinations(*scene, *map);
-      for (int k = 0; k < map->layer_count(); ++k) {
-        std::vector<sim::Destination> on_layer;
-        for (const sim::Destination& d : destinations)
-          if (d.layer == k) on_layer.push_back(d);
-        futures.push_back(std::make_unique<sim::PlausibleFuturePlanner>(*world, map->layer(k), std::move(on_layer),
-                                                                        config.behaviour));
-      }
-    }
+    if (config.futures_count > 0)
+      futures = std::make_unique<sim::PlausibleFuturePlanner>(*world, *map, sim::SceneDestinations(*scene, *map),
+                                                              config.behaviour);
     scene_name = unit.scene_name();
   }
   std::error_code error;
@@ -271,10 +271,9 @@ std::optional<std::string> UnitGenerator::State::MakeFrame(const CorpusUnit& uni
   const FrameProducts products = ComputeFrameProducts(on_layer, inputs);
   report.times += products.times;
   std::optional<predictor::PlausibleFutureSet> plausible;
-  if (!futures.empty()) {
+  if (futures) {
     watch.Restart();
-    plausible = PlausibleFuturesAt(*futures[static_cast<size_t>(layer)], map->layer(layer), episode, step, inputs,
-                                   products, config.Futures(),
+    plausible = PlausibleFuturesAt(*futures, *map, episode, step, inputs, products, config.Futures(),
                                    MixSeed(MixSeed(unit.walker_seed, HashString("plausible-futures")), number));
     report.times.futures += watch.Seconds();
   }

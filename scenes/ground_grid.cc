@@ -140,7 +140,13 @@ GroundGrid RasterizeGround(const Scene& scene, const GroundGridOptions& options)
   // occupies, in each column, the interval from the lowest to the highest of
   // its surfaces there: a closed box blocks its whole footprint (its column
   // meets only its bottom and top faces), while a lintel or a roof leaves
-  // the space below free.
+  // the space below free. Except where an instance reaches below the ground
+  // and above it and its first surface above the ground (past the step)
+  // faces down: a building merged into one mesh, whose slab's underside lies
+  // below the floor and whose ceiling above it. There the instance occupies
+  // the interval from that surface up, so the storey between is free; where
+  // the first surface above faces up or sideways (the top of a column
+  // standing through the slab, a wall), from the lowest as before.
   const float step = static_cast<float>(options.step_height_m);
   const float clearance = static_cast<float>(options.clearance_height_m);
   const float cut = static_cast<float>(options.plan_cut_m);
@@ -150,6 +156,11 @@ GroundGrid RasterizeGround(const Scene& scene, const GroundGridOptions& options)
       instances[mesh.instance_id].push_back(&mesh);
   constexpr float kInf = std::numeric_limits<float>::infinity();
   std::vector<float> lo(n, kInf), hi(n, -kInf);
+  // Per column: the lowest surface of the instance above the ground's step
+  // height, and whether it faces down (0: up or sideways, or none).
+  std::vector<float> above(n, kInf);
+  std::vector<uint8_t> above_faces_down(n, 0);
+  constexpr float kBelowGroundM = 0.05f;  // an instance this far below the ground reaches under the floor
   std::vector<size_t> touched;
   std::vector<Eigen::Vector3f> polygon, scratch;
   for (const auto& [instance, meshes] : instances) {
@@ -159,6 +170,10 @@ GroundGrid RasterizeGround(const Scene& scene, const GroundGridOptions& options)
         const Eigen::Vector3f& a = mesh->positions[mesh->indices[3 * t]];
         const Eigen::Vector3f& b = mesh->positions[mesh->indices[3 * t + 1]];
         const Eigen::Vector3f& c = mesh->positions[mesh->indices[3 * t + 2]];
+        // Counter-clockwise seen from the side a face faces (glTF's and the
+        // families' winding): down-facing within about 78 degrees of straight down.
+        const Eigen::Vector3f normal = (b - a).cross(c - a);
+        const bool faces_down = normal.y() < -0.2f * normal.norm();
         int c0, c1, r0, r1;
         cell_range(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}), grid.x0, grid.cols, c0, c1);
         cell_range(std::min({a.z(), b.z(), c.z()}), std::max({a.z(), b.z(), c.z()}), grid.z0, grid.rows, r0, r1);
@@ -173,9 +188,25 @@ GroundGrid RasterizeGround(const Scene& scene, const GroundGridOptions& options)
             if (polygon.empty()) continue;
             const size_t i = grid.Index(col, r);
             if (lo[i] == kInf) touched.push_back(i);
+            float low = kInf, high = -kInf;
             for (const Eigen::Vector3f& p : polygon) {
-              lo[i] = std::min(lo[i], p.y());
-              hi[i] = std::max(hi[i], p.y());
+              low = std::min(low, p.y());
+              high = std::max(high, p.y());
+            }
+            lo[i] = std::min(lo[i], low);
+            hi[i] = std::max(hi[i], high);
+            const float ground_here = grid.ground_height[i];  // NaN without ground: the comparison fails
+            if (high > ground_here + step) {
+              // A wall or a riser counts from its foot (from the step, when
+              // it stands on the floor: the instance blocks from the floor).
+              // At equal heights the surface facing down wins: a tread's
+              // riser and underside meet at its lower edge, and a ceiling
+              // modelled two-sided is still a ceiling.
+              const float from = std::max(low, ground_here + step);
+              if (from < above[i] || (from == above[i] && faces_down)) {
+                above[i] = from;
+                above_faces_down[i] = faces_down ? 1 : 0;
+              }
             }
           }
       }
@@ -184,7 +215,12 @@ GroundGrid RasterizeGround(const Scene& scene, const GroundGridOptions& options)
     for (const size_t i : touched) {
       const bool has_ground = !std::isnan(grid.ground_height[i]);
       const float g = has_ground ? grid.ground_height[i] : base_level;
-      if (lo[i] - g >= cut) {
+      // Reaching under the floor, with a ceiling as its first surface above
+      // it: the instance starts at the ceiling (above).
+      const float low = has_ground && lo[i] < g - kBelowGroundM && above_faces_down[i] ? above[i] : lo[i];
+      above[i] = kInf;
+      above_faces_down[i] = 0;
+      if (low - g >= cut) {
         grid.covered[i] = 1;
       } else {
         const float shown = std::min(hi[i], g + cut);
@@ -193,7 +229,7 @@ GroundGrid RasterizeGround(const Scene& scene, const GroundGridOptions& options)
           grid.top_label[i] = label;
         }
       }
-      if (has_ground && hi[i] > g + step && lo[i] < g + clearance) {
+      if (has_ground && hi[i] > g + step && low < g + clearance) {
         grid.state[i] = static_cast<uint8_t>(CellState::kBlocked);
         grid.obstacle_height[i] = std::max(grid.obstacle_height[i], hi[i] - g);
       }

@@ -6,7 +6,10 @@
 // Hodgman against four planes), so vertical walls and thin poles are caught
 // exactly, whatever their orientation. An object instance occupies, in each
 // column, the interval between its lowest and highest surface there, so a
-// closed solid blocks its whole footprint and an overhang blocks nothing below.
+// closed solid blocks its whole footprint and an overhang blocks nothing below;
+// except that an instance reaching under the floor whose first surface above
+// it faces down (a building merged into one mesh: a slab's underside, then the
+// ceiling) occupies the column from that surface up (docs/scenes.md).
 #pragma once
 
 #include <Eigen/Core>

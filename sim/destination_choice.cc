@@ -54,6 +54,8 @@ std::vector<Destination> SceneDestinations(const scenes::Scene& scene, const Wal
 std::vector<Destination> MapDerivedDestinations(const WalkableMap& map) {
   std::vector<Destination> destinations;
   for (int k = 0; k < map.layer_count(); ++k) {
+    // A flight's own layer (sim/map_layers.h) holds no place to go to.
+    if (map.layer_count() > 1 && map.layer_level_heights(k).empty()) continue;
     const WalkableMap& here = map.layer(k);
     for (const MapDestination& d : MapDestinations(here)) {
       bool shared = false;

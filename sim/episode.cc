@@ -186,7 +186,7 @@ class Simulation {
       w.turning_back = false;
       w.blocked_s = 0.0;
       w.consecutive_failures = 0;
-      w.leg = Leg{now, 0.0, 0.0, target.point, target.kind, result.length_m};
+      w.leg = Leg{now, 0.0, 0.0, target.point, target.kind, result.length_m, target.layer};
       w.meaning = target.meaning;
       return true;
     }
@@ -272,13 +272,11 @@ class Simulation {
   // speed-density relation for the local crowd.
   double YieldCap(const Walker& w, const std::vector<const Walker*>& everyone) const {
     double cap = std::numeric_limits<double>::infinity();
-    // Ahead along the heading; on a map of several layers, along the path
-    // where one is walked, since the heading lags while standing: a walker
-    // that turned back from someone at the foot of a flight would otherwise
-    // yield for good to the one now behind it. (The same holds on one layer;
-    // kept as it was there for now, docs/sim.md.)
-    const Eigen::Vector2d t =
-        layered_ && w.walking && w.follower.tangent().norm() > 1e-9 ? w.follower.tangent() : w.heading_vector;
+    // Ahead along the path where one is walked, not along the heading, which
+    // lags while standing: a walker that turned back from someone at the
+    // foot of a flight, or in a narrow corridor, would otherwise yield for
+    // good to the one now behind it.
+    const Eigen::Vector2d t = w.walking && w.follower.tangent().norm() > 1e-9 ? w.follower.tangent() : w.heading_vector;
     int near = 0;
     for (const Walker* other : everyone) {
       if (other == &w || !SameFloor(w, *other)) continue;
@@ -439,6 +437,25 @@ class Simulation {
       if (offset == 0.0) break;
     }
     if (!placed && (on_path - before).norm() <= reach + 1e-9) placed = on_path;
+    // Wedged at the edge of the free space: within reach, every point
+    // towards the target falls in nearly one direction, and that direction
+    // leaves the free space, though the walker stands free. It then takes
+    // the free point within reach nearest its path point, when that is
+    // nearer than it stands, and works its way back round the edge; standing
+    // there, its path point never moves and it would stand for good (a
+    // crowd member beside a stair head stood 250 s so).
+    if (!placed) {
+      const int layer = w.LayerAtArc(w.follower.arc_length());
+      double nearest = (on_path - before).norm() - 1e-6;
+      for (int k = 0; k < 16; ++k) {
+        const double angle = M_PI * k / 8.0;
+        const Eigen::Vector2d p = before + reach * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+        if ((on_path - p).norm() < nearest && planner_.IsFree(p, layer)) {
+          nearest = (on_path - p).norm();
+          placed = p;
+        }
+      }
+    }
     if (!placed) {
       w.follower.StopAt(along_before);
       w.position = before;

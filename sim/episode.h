@@ -91,6 +91,7 @@ struct Leg {
   std::string kind;  // a scenes::PoiKind name, "random" (any walkable point), or "room", "doorway", "corridor_end"
                      // (derived from the map, sim/map_destinations.h)
   double length_m = 0.0;
+  int layer = 0;  // the layer of the walkable map the destination lies on (sim/map_layers.h)
 };
 
 struct CrowdTrack {

@@ -152,13 +152,19 @@ std::string EpisodeToJson(const Episode& e) {
   w["world_from_camera"] = std::move(camera);
   j["wearer"] = std::move(w);
   json legs = json::array();
-  for (const Leg& leg : e.legs)
+  for (const Leg& leg : e.legs) {
     legs.push_back({{"depart_s", Round(leg.depart_s)},
                     {"arrive_s", Optional(leg.arrive_s)},
                     {"leave_s", Optional(leg.leave_s)},
                     {"destination", {Round(leg.destination.x()), Round(leg.destination.y())}},
                     {"kind", leg.kind},
                     {"length_m", Round(leg.length_m)}});
+    // The destination's layer, on maps of several (absent: layer 0, as in
+    // every single-layer episode; episodes written before 2026-12-24 have
+    // none on layered maps either, and readers find it from the feet on
+    // arrival: sim/plausible_futures.cc, WearerStateAt).
+    if (leg.layer != 0) legs.back()["layer"] = leg.layer;
+  }
   j["legs"] = std::move(legs);
   json crowd = json::array();
   for (const CrowdTrack& c : e.crowd) {
@@ -247,6 +253,12 @@ Episode EpisodeFromJson(const std::string& text, const std::string& source) {
     if (!r.Field(legs[i], "kind", where).is_string()) r.Fail(where + ".kind is not a string");
     leg.kind = legs[i]["kind"].get<std::string>();
     leg.length_m = r.Number(r.Field(legs[i], "length_m", where), where + ".length_m");
+    if (legs[i].contains("layer")) {
+      const json& layer = legs[i]["layer"];
+      if (!layer.is_number_integer() || layer.get<int64_t>() < 0 || layer.get<int64_t>() > 15)
+        r.Fail(where + ".layer is not a layer number from 0 to 15");
+      leg.layer = static_cast<int>(layer.get<int64_t>());
+    }
     e.legs.push_back(leg);
   }
   const json& crowd = r.Field(j, "crowd", "episode");

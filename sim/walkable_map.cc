@@ -83,15 +83,19 @@ WalkableMap::WalkableMap(const scenes::Scene& scene, const CollisionWorld& world
         level_heights_.push_back(std::move(layers[k].level_heights));
         joined_sets.push_back(layers[k].level_components);
       } catch (const InputError& e) {
-        LogWarning("scene '{}': the storey at {:.2f} m is left out: {}", scene.info.family,
-                   layers[k].level_heights.front(), e.what());
+        if (layers[k].level_heights.empty())
+          LogWarning("scene '{}': a flight of stairs is left out: {}", scene.info.family, e.what());
+        else
+          LogWarning("scene '{}': the storey at {:.2f} m is left out: {}", scene.info.family,
+                     layers[k].level_heights.front(), e.what());
       }
     }
     JoinLayers(&world);
     // Floors the level finder joins (stairs a person can climb) that the
-    // layers do not: say so, since walkers then stay on their side. Flights
-    // stacked directly over one another (a stair core) do this: the middle
-    // storey's layer holds both and keeps the upper (docs/sim.md).
+    // layers do not: say so, since walkers then stay on their side. Stairs
+    // too narrow to stand on where the layers meet do this, and flights
+    // stacked over one another in more storeys than the cut between layers
+    // leaves room for (sim/map_layers.cc, FlightCut; docs/sim.md).
     for (int a = 0; a < layer_count(); ++a)
       for (int b = a + 1; b < layer_count(); ++b) {
         const auto& sets_a = joined_sets[static_cast<size_t>(a)];
@@ -104,7 +108,7 @@ WalkableMap::WalkableMap(const scenes::Scene& scene, const CollisionWorld& world
         if (joined && region_a != region_b)
           LogWarning(
               "scene '{}': the floors at {:.2f} m and {:.2f} m are joined by stairs or ramps that the walkable map "
-              "cannot walk (flights stacked over one another?); walkers stay on either side",
+              "cannot walk (nowhere to stand on both layers where they meet); walkers stay on either side",
               scene.info.family, level_heights_[static_cast<size_t>(a)].front(),
               level_heights_[static_cast<size_t>(b)].front());
       }
@@ -347,18 +351,20 @@ const std::vector<double>& WalkableMap::layer_level_heights(int k) const {
 int WalkableMap::LayerAt(const Eigen::Vector3d& feet) const {
   if (upper_layers_.empty()) return 0;
   const Eigen::Vector2d p(feet.x(), feet.z());
-  int best = -1;
+  int best = -1, fallback = -1;
   double best_distance = std::numeric_limits<double>::infinity();
   for (int k = 0; k < layer_count(); ++k) {
     const double ground = layer(k).GroundHeight(p);
     if (!(std::abs(ground - feet.y()) <= 0.1)) continue;
+    if (layer_level_heights(k).empty() && fallback < 0) fallback = k;  // a flight's own layer
     for (const double height : layer_level_heights(k))
       if (std::abs(height - feet.y()) < best_distance) {
         best_distance = std::abs(height - feet.y());
         best = k;
       }
   }
-  return std::max(best, 0);
+  // A storey where one holds the feet; else the flight of stairs they stand on.
+  return best >= 0 ? best : std::max(fallback, 0);
 }
 
 int WalkableMap::Region(int layer_index, int component) const {

@@ -66,11 +66,13 @@ class WalkableMap {
   WalkableMap(WalkableMap&&) noexcept;
   WalkableMap& operator=(WalkableMap&&) noexcept;
 
-  // The layers, lowest first: 1 for a scene without storeys over each other.
+  // The layers, lowest first (then the own layers of flights stacked over
+  // one another, sim/map_layers.h): 1 for a scene without storeys over each other.
   int layer_count() const { return 1 + static_cast<int>(upper_layers_.size()); }
   // Layer k (0: this map). Throws std::out_of_range for another k.
   const WalkableMap& layer(int k) const;
-  // The mean heights of the walkable levels layer k holds (empty for a map of one layer).
+  // The mean heights of the walkable levels layer k holds (empty for a map
+  // of one layer, and for a flight's own layer).
   const std::vector<double>& layer_level_heights(int k) const;
   // The layer a person whose feet are at `feet` stands on: among the layers
   // walkable under (x, z) with their ground within 0.1 m of the feet, the

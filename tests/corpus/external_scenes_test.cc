@@ -249,6 +249,7 @@ external_scenes:
   };
   std::map<std::string, size_t> ground_pixels, frames;
   std::map<std::string, std::set<int>> floors_walked;
+  std::map<std::string, size_t> other_floor_futures;  // alternatives that end a floor from the wearer's
   for (const predictor::FrameRecord& r : predictor::ReadFrameRecords(dir / "corpus")) {
     const bool first_floor = r.unit->find("first_floor") != std::string::npos;
     ++frames[*r.unit];
@@ -259,6 +260,20 @@ external_scenes:
         EXPECT_TRUE(on_floor(p, 0.01) || on_stairs(p))
             << r.source << ": the walk leaves the ground at " << p.transpose();
       EXPECT_TRUE(std::abs(p.x()) < 5.0 && std::abs(p.z()) < 4.0) << r.source << ": the walk leaves the house";
+    }
+    // The frame's other plausible futures keep to the ground too, and in the
+    // whole house some go up or down the stairs to the other floor (they are
+    // planned over both layers).
+    if (r.plausible_futures) {
+      for (size_t f = 1; f < r.plausible_futures->futures.size(); ++f) {
+        const std::vector<Eigen::Vector3d>& world = r.plausible_futures->futures[f].world;
+        if (world.empty()) continue;
+        for (const Eigen::Vector3d& p : world)
+          EXPECT_TRUE(first_floor ? std::abs(p.y() - 3.0) < 0.01 : on_floor(p, 0.01) || on_stairs(p))
+              << r.source << ": plausible future " << f << " leaves the ground at " << p.transpose();
+        const double start_y = r.future_world.empty() ? world.front().y() : r.future_world.front().y();
+        if (std::abs(world.back().y() - start_y) > 2.5) ++other_floor_futures[*r.unit];
+      }
     }
     const Image<uint8_t> parts = DecodePngGray8(testing::ReadTextFile(r.Resolve(r.labels_semantic)), r.labels_semantic);
     const Image<uint16_t> depth = DecodePngGray16(testing::ReadTextFile(r.Resolve(r.depth_exact)), r.depth_exact);
@@ -295,6 +310,9 @@ external_scenes:
     EXPECT_EQ(count, PlannedFrames(config)) << unit;  // frames per unit
     EXPECT_GT(ground_pixels[unit], 1000u) << unit;
   }
+  for (const auto& [unit, count] : frames)
+    if (unit.find("first_floor") == std::string::npos)
+      EXPECT_GT(other_floor_futures[unit], 0u) << unit << ": no plausible future takes the stairs";
   // The whole house's walk (75 s of frames) has frames on both floors; the first floor's on that one.
   ASSERT_EQ(floors_walked.size(), 2u);
   for (const auto& [unit, floors] : floors_walked)

@@ -77,6 +77,29 @@ TEST(EpisodeIo, MalformedFilesAreRefused) {
   std::string bad_rate = good;
   bad_rate.replace(bad_rate.find("\"rate_hz\":30"), 12, "\"rate_hz\":-1");
   refused(bad_rate, "rate_hz");
+  // A leg's layer (written on maps of several): a layer number from 0 to 15.
+  ASSERT_EQ(good.find("\"layer\""), std::string::npos) << "a single-layer episode writes no layer";
+  const size_t kind = good.find("\"kind\":");
+  ASSERT_NE(kind, std::string::npos);
+  for (const char* layer : {"16", "-1", "1.5", "\"2\"", "18446744073709551617"}) {
+    std::string bad_layer = good;
+    bad_layer.insert(kind, std::string("\"layer\":") + layer + ",");
+    refused(bad_layer, "legs[0].layer is not a layer number from 0 to 15");
+  }
+}
+
+// On a map of several layers each leg keeps its destination's layer, and
+// reads back with it; absent, it is layer 0.
+TEST(EpisodeIo, LegsKeepTheirLayer) {
+  Episode e = MakeEpisode();
+  ASSERT_GE(e.legs.size(), 2u);
+  e.legs[0].layer = 3;
+  const std::string text = EpisodeToJson(e);
+  EXPECT_NE(text.find("\"layer\":3"), std::string::npos);
+  const Episode back = EpisodeFromJson(text, "ep.json");
+  EXPECT_EQ(back.legs[0].layer, 3);
+  EXPECT_EQ(back.legs[1].layer, 0);
+  EXPECT_EQ(EpisodeToJson(back), text);
 }
 
 }  // namespace

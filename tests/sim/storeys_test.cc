@@ -8,8 +8,11 @@
 #include <cmath>
 #include <set>
 
+#include "core/error.h"
 #include "scenes/scene_io.h"
+#include "sim/destination_choice.h"
 #include "sim/planner.h"
+#include "sim/plausible_futures.h"
 #include "tests/sim/sim_setup.h"
 #include "tests/test_utility/test_utility.h"
 #include "tests/test_utility/two_storey_house.h"
@@ -128,6 +131,41 @@ std::vector<double> GroundAlong(const WalkableMap& map, const PlanResult& plan) 
   return heights;
 }
 
+// A house whose every part is one mesh (an export merged by material, a
+// scan): the rest of the mesh beside its floors is one obstacle instance,
+// from the ground floor slab's underside below the floor to the roof. The
+// ground grid frees the storeys between (its first surface above each floor
+// is a ceiling, facing down), so both floors are walked as in the house of
+// separate meshes; walls and the stairs' sides still block.
+TEST(Storeys, AHouseMergedIntoOneMeshWalksBothFloors) {
+  testing::HouseOptions merged;
+  merged.one_mesh = true;
+  const SimSetup s = House(merged);
+  const SimSetup separate = House();
+  ASSERT_EQ(s.map->layer_count(), 2);
+  // The stairs join the floors; the bedroom, behind its closed door, is a region of its own.
+  EXPECT_EQ(s.map->Region(MapPoint{{-2.0, 1.0}, 0}), s.map->Region(MapPoint{{-2.0, 1.0}, 1}));
+  EXPECT_NE(s.map->Region(MapPoint{{-2.0, 1.0}, 0}), s.map->Region(MapPoint{{2.0, 2.0}, 0}));
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(s.map->layer(k).IsWalkable({-2.0, 1.0})) << "layer " << k;
+    EXPECT_NEAR(s.map->layer(k).GroundHeight({-2.0, 1.0}), k == 0 ? 0.15 : 3.0, 1e-3) << "layer " << k;
+    // Walls block as before: the north wall, and the wall between the living room and the bedroom.
+    EXPECT_FALSE(s.map->layer(k).IsWalkable({-2.0, 3.9})) << "layer " << k;
+    // Within a few per cent of the area the separate meshes give (its doors stay closed: no door
+    // names to match in one mesh).
+    EXPECT_GT(s.map->layer(k).WalkableArea(), 0.8 * separate.map->layer(k).WalkableArea()) << "layer " << k;
+    EXPECT_LT(s.map->layer(k).WalkableArea(), 1.02 * separate.map->layer(k).WalkableArea()) << "layer " << k;
+  }
+  EXPECT_FALSE(s.map->layer(0).IsWalkable({0.1, 2.0})) << "the bedroom's west wall";
+  const Planner planner(*s.map, *s.world);
+  PlanOptions options;
+  options.seed = 6;
+  const PlanResult plan = planner.Plan(MapPoint{{-2.0, 1.0}, 0}, MapPoint{{-2.0, 1.0}, 1}, options);
+  ASSERT_TRUE(plan.solved()) << plan.message;
+  const std::vector<double> heights = GroundAlong(*s.map, plan);
+  EXPECT_NEAR(heights.back(), 3.0, 1e-3);
+}
+
 TEST(Storeys, APlanFromOneFloorToTheOtherClimbsTheStairs) {
   const SimSetup s = House();
   const Planner planner(*s.map, *s.world);
@@ -217,6 +255,20 @@ TEST(Storeys, OneWalkReachesBothFloorsAndNeverLeavesTheGround) {
   EXPECT_EQ(EpisodeToJson(s.Run(options)), EpisodeToJson(e));
 }
 
+// A 300 s walk with three others: it runs to its end, and no plan fails
+// (walkers who stop on the stairs can stand where a plan may not start:
+// sim/episode.cc, PlanFromHere).
+Episode WalkOf300s(const SimSetup& s, uint64_t seed) {
+  EpisodeOptions walk;
+  walk.seed = seed;
+  walk.duration_s = 300.0;
+  walk.crowd = 3;
+  Episode e = s.Run(walk);
+  EXPECT_EQ(e.frame_count(), 9001u) << "seed " << seed;
+  EXPECT_EQ(e.planning_failures, 0) << "seed " << seed;
+  return e;
+}
+
 // Four storeys, each flight beside the stairwell of the one below: four
 // layers, three portals, and a plan from the ground floor to the top floor
 // goes up every flight.
@@ -242,18 +294,138 @@ TEST(Storeys, APlanClimbsEveryFlightOfAFourStoreyHouse) {
   // (walkers who stop on the stairs can stand where a plan may not start:
   // sim/episode.cc, PlanFromHere), and a walk goes up and down the flights.
   for (const uint64_t seed : {0, 1, 2}) {
-    EpisodeOptions walk;
-    walk.seed = seed;
-    walk.duration_s = 300.0;
-    walk.crowd = 3;
-    const Episode e = s.Run(walk);
-    EXPECT_EQ(e.frame_count(), 9001u) << "seed " << seed;
-    EXPECT_EQ(e.planning_failures, 0) << "seed " << seed;
+    const Episode e = WalkOf300s(s, seed);
     std::set<long> floors;
     for (const Eigen::Vector3d& p : e.feet)
       if (std::abs(p.y() - 0.15) < 1e-3 || std::abs(std::remainder(p.y(), 3.0)) < 1e-3)
         floors.insert(std::lround(p.y() / 3.0));
     EXPECT_GE(floors.size(), 3u) << "seed " << seed << ": floors reached in 300 s";
+  }
+}
+
+// Plausible futures walk the building too: from the foot of the stairs,
+// looking up them, the set holds a future that climbs them to a place on the
+// first floor and one that stays on the ground floor at the same (x, z),
+// told apart by their layers; every point lies where a person can stand on
+// its layer, and the ground rises by at most three risers between two points
+// (0.55 m apart: two treads, and a cell of the grid's heights either side).
+TEST(Storeys, PlausibleFuturesTakeTheStairs) {
+  const SimSetup s = House();
+  const std::vector<Destination> destinations = {{{2.0, 2.0}, "upstairs", PassingMeaning(), 1},
+                                                 {{2.0, 2.0}, "downstairs", PassingMeaning(), 0}};
+  const PlausibleFuturePlanner planner(*s.world, *s.map, destinations, EpisodeOptions{});
+  WearerState state;
+  state.position = {-4.0, -3.3};
+  state.look_yaw = M_PI / 2;  // east, up the flight
+  state.body_yaw = M_PI / 2;
+  state.speed_mps = 1.0;
+  state.preferred_speed_mps = 1.1;
+  state.layer = 0;
+  PlausibleFutureOptions options;
+  options.random_destinations = 0;
+  const std::vector<Eigen::Vector2d> still(30, state.position);  // 15 s at 2 Hz
+  const std::vector<PlannedFuture> set = planner.Futures(state, still, 2.0, 3, options);
+  const PlannedFuture* up = nullptr;
+  const PlannedFuture* down = nullptr;
+  for (const PlannedFuture& f : set) {
+    ASSERT_EQ(f.layers.size(), f.points.size()) << f.destination;
+    if (f.destination == "upstairs") up = &f;
+    if (f.destination == "downstairs") down = &f;
+    double ground = s.map->layer(0).GroundHeight(state.position);
+    for (size_t i = 0; i < f.points.size(); ++i) {
+      const WalkableMap& on = s.map->layer(f.layers[i]);
+      EXPECT_TRUE(on.IsWalkable(f.points[i])) << f.destination << " point " << i << " on layer " << f.layers[i];
+      EXPECT_LE(std::abs(on.GroundHeight(f.points[i]) - ground), 0.6) << f.destination << " point " << i;
+      ground = on.GroundHeight(f.points[i]);
+    }
+  }
+  ASSERT_NE(up, nullptr);
+  ASSERT_NE(down, nullptr);
+  EXPECT_EQ(up->layers.back(), 1);
+  EXPECT_NEAR(s.map->layer(1).GroundHeight(up->points.back()), 3.0, 1e-3);
+  for (const int layer : down->layers) EXPECT_EQ(layer, 0);
+  EXPECT_NE(up->route_class, down->route_class);
+  EXPECT_NEAR(up->weight, down->weight, 1e-9);
+  // The set repeats, and a true future given on its layers stays first, as given.
+  const std::vector<PlannedFuture> again = planner.Futures(state, up->points, 2.0, 3, options, up->layers);
+  ASSERT_FALSE(again.empty());
+  EXPECT_EQ(again.front().destination, "true");
+  EXPECT_EQ(again.front().layers, up->layers);
+  EXPECT_EQ(again.size(), 2u) << "the planned climb merges into the true one";
+  EXPECT_THROW(planner.Futures(state, still, 2.0, 3, options, std::vector<int>(30, 7)), InputError);
+}
+
+// A stair core (tests/test_utility/two_storey_house.h, stair_core): dog-leg
+// flights stacked storey over storey, as most buildings of three storeys or
+// more have them. Each flight is a layer of its own, joined at its foot to
+// the storey below and at its top to the storey above (sim/map_layers.h);
+// every storey joins the next, a plan climbs every flight, and walks reach
+// every floor. Six storeys join as three do: the portals do not shrink with
+// the storeys (a cut of each flight between its two storeys' layers did, and
+// joined none beyond four).
+bool InCore(double x, double z) { return x > -3.45 && x < -0.19 && z > -3.85 && z < -1.55; }
+
+TEST(Storeys, AStairCoreOfStackedFlightsJoinsEveryStorey) {
+  for (const int upper : {2, 3, 5}) {
+    testing::HouseOptions core;
+    core.stair_core = true;
+    core.upper_storeys = upper;
+    const SimSetup s = House(core);
+    const std::string storeys = std::to_string(upper + 1) + " storeys";
+    ASSERT_EQ(s.map->layer_count(), 2 * upper + 1) << storeys << " and " << upper << " flights";
+    EXPECT_EQ(s.map->portals().size(), static_cast<size_t>(2 * upper)) << storeys;
+    EXPECT_EQ(s.map->region_count(), 1) << storeys;
+    for (const LayerPortal& portal : s.map->portals()) {
+      EXPECT_TRUE(InCore(portal.point.x(), portal.point.y())) << portal.point.transpose();
+    }
+    // On a flight, between its ends, the feet are on the flight's own layer;
+    // at a floor, on the storey's.
+    EXPECT_EQ(s.map->LayerAt({-0.8, 1.575, -2.7}), upper + 1) << storeys << ": the first half-landing";
+    EXPECT_EQ(s.map->LayerAt({-4.2, 3.0, -2.0}), 1) << storeys << ": the first floor's landing";
+    const Planner planner(*s.map, *s.world);
+    PlanOptions options;
+    options.seed = 2;
+    const PlanResult plan = planner.Plan(MapPoint{{2.0, 1.0}, 0}, MapPoint{{2.0, 1.0}, upper}, options);
+    ASSERT_TRUE(plan.solved()) << storeys << ": " << plan.message;
+    int changes = 0;
+    for (size_t i = 1; i < plan.layers.size(); ++i) changes += plan.layers[i] != plan.layers[i - 1];
+    EXPECT_EQ(changes, 2 * upper) << storeys << ": onto each flight and off it";
+    const std::vector<double> heights = GroundAlong(*s.map, plan);
+    EXPECT_NEAR(heights.front(), 0.15, 1e-3);
+    EXPECT_NEAR(heights.back(), 3.0 * upper, 1e-3);
+  }
+  testing::HouseOptions core;
+  core.stair_core = true;
+  core.upper_storeys = 2;
+  const SimSetup s = House(core);
+  // Nobody stands for good: a crowd member that had stepped aside beside
+  // the top flight's head stood wedged at the edge of the free space for
+  // 250 s (seed 3) before walkers could work their way back to their path
+  // (sim/episode.cc, PlaceAtOffset). Stays at destinations are far shorter.
+  const auto longest_still_s = [](const std::vector<Eigen::Vector3d>& feet, double rate_hz) {
+    size_t run = 0, longest = 0;
+    for (size_t i = 1; i < feet.size(); ++i) {
+      run = (feet[i] - feet[i - 1]).norm() < 1e-4 ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+    return static_cast<double>(longest) / rate_hz;
+  };
+  for (const uint64_t seed : {1, 3}) {
+    const Episode e = WalkOf300s(s, seed);
+    std::set<long> floors;
+    for (size_t i = 0; i < e.feet.size(); ++i) {
+      const Eigen::Vector3d& p = e.feet[i];
+      const bool on_floor = std::abs(p.y() - 0.15) < 1e-3 || std::abs(std::remainder(p.y(), 3.0)) < 1e-3;
+      if (on_floor) floors.insert(std::lround(p.y() / 3.0));
+      ASSERT_TRUE(InHouse(p.x(), p.z())) << "seed " << seed << " frame " << i << ": " << p.transpose();
+      ASSERT_TRUE(on_floor || InCore(p.x(), p.z()))
+          << "seed " << seed << " frame " << i << ": in the air at " << p.transpose();
+      if (i > 0) ASSERT_LE(std::abs(p.y() - e.feet[i - 1].y()), 0.2) << "seed " << seed << " frame " << i;
+    }
+    EXPECT_EQ(floors.size(), 3u) << "seed " << seed << ": floors reached in 300 s";
+    EXPECT_LT(longest_still_s(e.feet, e.rate_hz), 60.0) << "seed " << seed << ": the wearer";
+    for (size_t k = 0; k < e.crowd.size(); ++k)
+      EXPECT_LT(longest_still_s(e.crowd[k].feet, e.rate_hz), 60.0) << "seed " << seed << ": crowd member " << k;
   }
 }
 

@@ -71,6 +71,34 @@ std::string Base64(const std::string& bytes) {
   return out;
 }
 
+// HouseOptions::stair_core: the two flights of one storey, from `floor_top`
+// to `slab_top`, and the spine wall between them.
+void DogLegStairs(float floor_top, float slab_top, const std::string& level, std::vector<NamedMesh>* meshes) {
+  constexpr float kMaxRise = 0.19f, kGoing = 0.28f, kFoot = -3.4f, kLandingDepth = 1.2f;
+  constexpr float kSouthZ0 = -3.8f, kSpineZ = -2.7f, kNorthZ1 = -1.6f;
+  // An even number of risers of at most kMaxRise, half to the half-landing.
+  int risers = static_cast<int>(std::ceil((slab_top - floor_top) / kMaxRise - 1e-4f));
+  risers += risers % 2;
+  const float rise = (slab_top - floor_top) / static_cast<float>(risers);
+  const int treads = risers / 2 - 1;  // per flight
+  const float landing_x0 = kFoot + treads * kGoing, landing_y = floor_top + (treads + 1) * rise;
+  NamedMesh stairs{"Stair_Level" + level};
+  const auto tread = [&](float x0, float x1, float z0, float z1, float top) {
+    stairs.Horizontal(x0, x1, z0, z1, top);
+    stairs.Horizontal(x0, x1, z0, z1, top - rise, false);
+    stairs.Sides(x0, x1, top - rise, top, z0, z1);
+  };
+  for (int k = 1; k <= treads; ++k)
+    tread(kFoot + (k - 1) * kGoing, kFoot + k * kGoing, kSouthZ0, kSpineZ, floor_top + k * rise);
+  tread(landing_x0, landing_x0 + kLandingDepth, kSouthZ0, kNorthZ1, landing_y);
+  for (int k = 1; k <= treads; ++k)
+    tread(landing_x0 - k * kGoing, landing_x0 - (k - 1) * kGoing, kSpineZ, kNorthZ1, landing_y + k * rise);
+  meshes->push_back(stairs);
+  NamedMesh spine{"Wall_StairCore_Level" + level};
+  spine.Sides(kFoot, landing_x0, floor_top, slab_top - 0.15f, kSpineZ - 0.02f, kSpineZ + 0.02f);
+  meshes->push_back(spine);
+}
+
 std::vector<NamedMesh> HouseMeshes(const HouseOptions& options) {
   constexpr float kStorey = 3.0f, kSlab = 0.15f, kMaxRise = 0.19f, kGoing = 0.28f;
   constexpr float kStairX0 = -3.5f;  // a landing of 1.3 m at the foot of each flight
@@ -123,6 +151,20 @@ std::vector<NamedMesh> HouseMeshes(const HouseOptions& options) {
     // The slab above: the next floor (with its stairwell over this storey's stairs) or the roof.
     const bool roof = storey == options.upper_storeys;
     NamedMesh slab{roof ? "Roof" : "Slab_Level" + std::to_string(storey + 1)};
+    if (options.stair_core && options.stairs) {
+      if (!roof) {
+        DogLegStairs(floor_top, slab_top, level, &meshes);
+        // Around the core's well, x in [-3.4, -0.14], z in [-3.9, -1.5].
+        slab.Slab(-5, 5, -1.5f, 4, slab_top - kSlab, slab_top);
+        slab.Slab(-5, 5, -4, -3.9f, slab_top - kSlab, slab_top);
+        slab.Slab(-5, -3.4f, -3.9f, -1.5f, slab_top - kSlab, slab_top);
+        slab.Slab(-0.14f, 5, -3.9f, -1.5f, slab_top - kSlab, slab_top);
+      } else {
+        slab.Slab(-5, 5, -4, 4, slab_top - kSlab, slab_top);
+      }
+      meshes.push_back(slab);
+      continue;
+    }
     if (roof || !options.stairs) {
       slab.Slab(-5, 5, -4, 4, slab_top - kSlab, slab_top);
     } else {
@@ -151,7 +193,16 @@ std::vector<NamedMesh> HouseMeshes(const HouseOptions& options) {
 }  // namespace
 
 std::string TwoStoreyHouseGltf(const HouseOptions& options) {
-  const std::vector<NamedMesh> meshes = HouseMeshes(options);
+  std::vector<NamedMesh> meshes = HouseMeshes(options);
+  if (options.one_mesh) {
+    NamedMesh building{"Building"};
+    for (const NamedMesh& mesh : meshes) {
+      const auto base = static_cast<uint32_t>(building.positions.size());
+      building.positions.insert(building.positions.end(), mesh.positions.begin(), mesh.positions.end());
+      for (const uint32_t index : mesh.indices) building.indices.push_back(base + index);
+    }
+    meshes = {building};
+  }
   std::string buffer;
   nlohmann::json views = nlohmann::json::array(), accessors = nlohmann::json::array(),
                  gltf_meshes = nlohmann::json::array(), nodes = nlohmann::json::array(),

@@ -26,6 +26,18 @@ struct HouseOptions {
   bool doors = true;
   // Storeys above the ground floor (each 3 m, with its own stairs up to it).
   int upper_storeys = 1;
+  // Instead of straight flights on alternate walls, a stair core: dog-leg
+  // stairs, stacked storey over storey, at the west end. From the storey's
+  // landing (x in [-4.8, -3.4]) a flight of 7 treads climbs +x across
+  // z in [-3.8, -2.7] to a half-landing (x in [-1.44, -0.24], 1.2 x 2.2 m:
+  // too small to be a level), and a second climbs -x across
+  // z in [-2.7, -1.6] to the next floor; a spine wall at z = -2.7 between
+  // the flights. Treads are one riser deep (open below), so the floor under
+  // the flights is the floor.
+  bool stair_core = false;
+  // Every part in one mesh named "Building" (walls, slabs, stairs, roof,
+  // doors and terrain), as an export merged by material or a scan gives it.
+  bool one_mesh = false;
 };
 
 // The .gltf text.
