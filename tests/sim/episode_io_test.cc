@@ -92,8 +92,10 @@ TEST(EpisodeIo, MalformedFilesAreRefused) {
 // reads back with it; absent, it is layer 0.
 TEST(EpisodeIo, LegsKeepTheirLayer) {
   Episode e = MakeEpisode();
-  ASSERT_GE(e.legs.size(), 2u);
+  ASSERT_FALSE(e.legs.empty());
+  e.legs.resize(2, e.legs.front());  // one with a layer, one without, whatever the walk's legs
   e.legs[0].layer = 3;
+  e.legs[1].layer = 0;
   const std::string text = EpisodeToJson(e);
   EXPECT_NE(text.find("\"layer\":3"), std::string::npos);
   const Episode back = EpisodeFromJson(text, "ep.json");
