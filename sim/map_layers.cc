@@ -60,9 +60,7 @@ void AppendPolygon(const Polygon& polygon, scenes::Mesh* mesh, bool clipped) {
 constexpr double kFlightEnd = 0.35;
 struct FlightCut {
   int lo = -1, hi = -1;
-  int chain = -1;               // the flight's own layer, counted after the storeys'
-  float lo_keeps_below = 0.0f;  // layer lo holds the flight up to this height
-  float hi_keeps_above = 0.0f;  // layer hi holds it from this height
+  int chain = -1;  // the flight's own layer, counted after the storeys'
 };
 
 // The flights (surfaces of no level joining layers lo < hi, as (lo, hi))
@@ -250,9 +248,6 @@ std::vector<MapLayer> SplitGroundIntoLayers(const scenes::Scene& scene, double c
         const auto [it, added] = chain_of.try_emplace({cut.lo, cut.hi}, static_cast<int>(chain_of.size()));
         if (added) chain_floors.emplace_back(floor_lo, floor_hi);
         cut.chain = it->second;
-        const auto [lower, upper] = chain_floors[static_cast<size_t>(cut.chain)];
-        cut.lo_keeps_below = static_cast<float>(lower + kFlightEnd * (upper - lower));
-        cut.hi_keeps_above = static_cast<float>(upper - kFlightEnd * (upper - lower));
       }
     }
     if (storey_layers + chain_of.size() > kMaxLayers) {
@@ -330,7 +325,10 @@ std::vector<MapLayer> SplitGroundIntoLayers(const scenes::Scene& scene, double c
         if (cut != nullptr && (cut->lo == static_cast<int>(l) || cut->hi == static_cast<int>(l))) {
           // A stacked flight's end: this storey's part is ground, the rest an obstacle.
           const bool lower = cut->lo == static_cast<int>(l);
-          const float height = lower ? cut->lo_keeps_below : cut->hi_keeps_above;
+          // The lower storey holds the flight up to kFlightEnd of its rise, the upper from 1 - kFlightEnd.
+          const auto [floor_lo, floor_hi] = chain_floors[static_cast<size_t>(cut->chain)];
+          const auto height = static_cast<float>(lower ? floor_lo + kFlightEnd * (floor_hi - floor_lo)
+                                                       : floor_hi - kFlightEnd * (floor_hi - floor_lo));
           AppendPolygon(ClipAtHeight(triangle, height, lower, true), &walked, true);
           if (const Polygon rest = ClipAtHeight(triangle, height, !lower, false); rest.size() >= 3)
             AppendPolygon(rest, obstacle(), true);
