@@ -119,10 +119,16 @@ export LP_NUM_THREADS="${LP_NUM_THREADS:-1}"
 # install tests (install/*) run in the first build only: a consumer built
 # without the sanitizers cannot link the sanitized libraries; so do the Python
 # tests (python/*): Debian's python3 cannot load a sanitized extension.
+# Its debug information is line tables only: all that the sanitizers' reports
+# need (function, file and line of every frame, inlined ones too). Full
+# debug information made this build 4.5 GB (each test program about 100 MB),
+# more than a CI machine's disk may hold beside the first build.
 check_dir="${CHECK_BUILD_DIR:-build-check}"
 run_check() {
   echo "setup: building in ${check_dir} (clang, ASan + UBSan + LSan, fuzzers)" >&2
   CC=clang CXX=clang++ cmake -S . -B "$check_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
     -DFUTURELOC_SANITIZE=ON -DFUTURELOC_FUZZ=ON -DFUTURELOC_BUILD_BENCH=OFF >&2
   cmake --build "$check_dir" -j "$jobs" >&2
   # Leaks are errors, except those inside the libraries listed (with the

@@ -72,6 +72,21 @@ double LongestUnwalkableRun(const WalkableMap& map, const Eigen::Vector2d& a, co
   return longest;
 }
 
+// Whether `apart(at, on_a, on_b)` holds somewhere along the two routes, at
+// equal path length `at` from their start: every 0.5 m along the shorter.
+// A route that is not a number cannot be told apart from any.
+template <typename Apart>
+bool ApartSomewhere(const Polyline& route_a, const Polyline& route_b, const Apart& apart) {
+  if (!std::isfinite(route_a.length()) || !std::isfinite(route_b.length())) return false;
+  const double common = std::min(route_a.length(), route_b.length());
+  const auto samples = static_cast<int>(std::ceil(common / 0.5));
+  for (int i = 1; i <= std::max(1, samples); ++i) {
+    const double at = std::min(0.5 * i, common);
+    if (apart(at, route_a.At(at), route_b.At(at))) return true;
+  }
+  return false;
+}
+
 // The choice probabilities of ChooseDestination (sim/episode.cc) for one
 // pool of destinations with meaning and random points holding `mass`: the
 // meaning's weights share `poi_probability` of it, the random points the
@@ -140,16 +155,10 @@ WearerState WearerStateAt(const Episode& episode, size_t step, const WalkableMap
 
 bool DifferentRoutes(const WalkableMap& map, const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& a,
                      const std::vector<Eigen::Vector2d>& b) {
-  const Polyline route_a(start, a), route_b(start, b);
-  // A route that is not a number cannot be told apart from any.
-  if (!std::isfinite(route_a.length()) || !std::isfinite(route_b.length())) return false;
-  const double common = std::min(route_a.length(), route_b.length());
-  const auto samples = static_cast<int>(std::ceil(common / 0.5));
-  for (int i = 1; i <= std::max(1, samples); ++i) {
-    const double at = std::min(0.5 * i, common);
-    if (LongestUnwalkableRun(map, route_a.At(at), route_b.At(at)) > kObstacleRunM) return true;
-  }
-  return false;
+  return ApartSomewhere(Polyline(start, a), Polyline(start, b),
+                        [&](double, const Eigen::Vector2d& on_a, const Eigen::Vector2d& on_b) {
+                          return LongestUnwalkableRun(map, on_a, on_b) > kObstacleRunM;
+                        });
 }
 
 PlausibleFuturePlanner::PlausibleFuturePlanner(const CollisionWorld& world, const WalkableMap& map,
@@ -269,26 +278,19 @@ bool PlausibleFuturePlanner::LayeredDifferentRoutes(const Eigen::Vector2d& start
                                                     const PlannedFuture& a, const PlannedFuture& b) const {
   if (layers_.size() == 1) return DifferentRoutes(map_, start, a.points, b.points);
   const Polyline route_a(start, a.points), route_b(start, b.points);
-  if (!std::isfinite(route_a.length()) || !std::isfinite(route_b.length())) return false;
   const auto layer_at = [&](const Polyline& route, const PlannedFuture& f, double at) {
     const size_t i = route.SegmentEnd(at);
     return i == 0 ? start_layer : f.layers[i - 1];
   };
-  const double common = std::min(route_a.length(), route_b.length());
-  const auto samples = static_cast<int>(std::ceil(common / 0.5));
-  for (int i = 1; i <= std::max(1, samples); ++i) {
-    const double at = std::min(0.5 * i, common);
-    const Eigen::Vector2d pa = route_a.At(at), pb = route_b.At(at);
+  return ApartSomewhere(route_a, route_b, [&](double at, const Eigen::Vector2d& pa, const Eigen::Vector2d& pb) {
     const int la = layer_at(route_a, a, at), lb = layer_at(route_b, b, at);
     // On two floors: one has taken the stairs, the other not.
     if (la != lb && !(std::abs(map_.layer(la).GroundHeight(pa) - map_.layer(lb).GroundHeight(pb)) <= 1.0)) return true;
     // On one floor: an obstacle between them on its map (on both, where the
     // two layers meet, so that the order of the two does not matter).
-    if (LongestUnwalkableRun(map_.layer(la), pa, pb) > kObstacleRunM &&
-        (la == lb || LongestUnwalkableRun(map_.layer(lb), pa, pb) > kObstacleRunM))
-      return true;
-  }
-  return false;
+    return LongestUnwalkableRun(map_.layer(la), pa, pb) > kObstacleRunM &&
+           (la == lb || LongestUnwalkableRun(map_.layer(lb), pa, pb) > kObstacleRunM);
+  });
 }
 
 // Greedy string pulling: from each kept corner, the farthest later point in

@@ -32,7 +32,7 @@ std::map<std::string, std::string> Files(const fs::path& root) { return testing:
 
 const std::map<std::string, std::string>& Reference() {
   static const std::map<std::string, std::string> files = [] {
-    const fs::path dir = fs::temp_directory_path() / ("futureloc_generate_reference_" + std::to_string(::getpid()));
+    const fs::path dir = testing::ProgramScratchDir("generate_reference");
     fs::remove_all(dir);
     fs::create_directories(dir);
     const CommandResult r = testing::RunFutureloc({"generate", "--config", WriteConfig(dir).string(), "-o", (dir / "c").string()});

@@ -60,7 +60,7 @@ Files MakeInputs() {
 // One model for the file: a training directory of 300 synthetic frames.
 const fs::path& TrainedModel() {
   static const fs::path model = [] {
-    const fs::path dir = fs::temp_directory_path() / ("futureloc_predictor_commands_" + std::to_string(::getpid()));
+    const fs::path dir = testing::ProgramScratchDir("trained_model");
     std::vector<testing::SyntheticFrame> frames;
     const PinholeCamera small = PinholeCamera::FromHorizontalFov(160, 120, 90.0);
     for (uint64_t s = 0; s < 300; ++s) frames.push_back(testing::RandomFrame(s, small, predictor::TrajectoryOptions()));

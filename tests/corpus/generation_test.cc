@@ -57,7 +57,7 @@ std::map<std::string, std::string> Files(const fs::path& root) { return testing:
 
 const fs::path& SmallCorpus() {
   static const fs::path root = [] {
-    fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_corpus_test_{}", ::getpid());
+    fs::path dir = testing::ProgramScratchDir("small_corpus");
     fs::remove_all(dir);
     Generate(SmallConfig(), dir);
     IndexCorpus(dir);
@@ -234,7 +234,7 @@ TEST(Corpus, PlausibleFuturesHoldTheTrueFutureAndAgreeAcrossFrames) {
     config.walkers_per_scene = 1;
     config.mode = CorpusMode::kFeatures;
     config.futures_count = count;
-    const fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_futures_{}_{}", count, ::getpid());
+    const fs::path dir = testing::ScratchDir() / fmt::format("futures_{}", count);
     fs::remove_all(dir);
     Generate(config, dir);
     IndexCorpus(dir);
@@ -256,7 +256,8 @@ TEST(Corpus, PlausibleFuturesHoldTheTrueFutureAndAgreeAcrossFrames) {
 // its episode is refused before anything is written.
 TEST(Corpus, PedestrianTracksExportInTheEthUcyFormat) {
   const fs::path& root = SmallCorpus();
-  const fs::path out = fs::temp_directory_path() / fmt::format("futureloc_tracks_{}", ::getpid());
+  const fs::path scratch = testing::ScratchDir();
+  const fs::path out = scratch / "tracks";
   fs::remove_all(out);
   const TrackExportReport report = ExportPedestrianTracks(root, out);
   const CorpusConfig config = ReadCorpusDirectoryConfig(root);
@@ -286,7 +287,7 @@ TEST(Corpus, PedestrianTracksExportInTheEthUcyFormat) {
   const nlohmann::json legend = nlohmann::json::parse(testing::ReadTextFile(out / "tracks.json"));
   EXPECT_EQ(legend["units"].size(), report.units);
 
-  const fs::path broken = fs::temp_directory_path() / fmt::format("futureloc_tracks_broken_{}", ::getpid());
+  const fs::path broken = scratch / "broken";
   fs::remove_all(broken);
   fs::copy(root, broken, fs::copy_options::recursive);
   const fs::path missing = UnitDirectory(broken, CorpusUnits(config).back()) / "episode.json";

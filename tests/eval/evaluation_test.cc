@@ -95,10 +95,8 @@ TEST(SceneSplit, SplitFilesRoundTripAndBadOnesAreRefusedByName) {
 // `scenes`, when given, replaces its scenes.
 fs::path MakeTinyCorpus(CorpusMode mode, const std::map<std::string, int>& scenes = {}) {
   setenv("LP_NUM_THREADS", "1", 1);
-  fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_evaluation_test_{}_{}{}", ::getpid(),
-                                                         mode == CorpusMode::kFull ? "full" : "features",
-                                                         scenes.empty() ? "" : "_more_scenes");
-  fs::remove_all(dir);
+  const fs::path dir = testing::ProgramScratchDir(
+      fmt::format("tiny_{}{}", mode == CorpusMode::kFull ? "full" : "features", scenes.empty() ? "" : "_more_scenes"));
   CorpusConfig config = CorpusPreset("tiny");
   if (!scenes.empty()) config.scenes = scenes;
   config.duration_s = 17.0;
@@ -439,7 +437,7 @@ TEST(Evaluation, AFeaturesOnlyCorpusRunsEveryMethodWithTheFullCorpusResult) {
 // A copy of the tiny corpus (the caller removes it) with every record passed
 // through `change` first.
 fs::path TinyCorpusCopy(const std::string& name, const std::function<void(predictor::FrameRecord&)>& change) {
-  const fs::path copy = fs::temp_directory_path() / fmt::format("futureloc_evaluation_test_{}_{}", ::getpid(), name);
+  const fs::path copy = testing::ProgramScratchDir("tiny_copy_" + name);
   fs::remove_all(copy);
   fs::copy(TinyCorpus(), copy, fs::copy_options::recursive);
   std::string manifest;

@@ -145,7 +145,7 @@ testing::CommandResult Import(const fs::path& dataset, const fs::path& out) {
 // test's scratch directory, which the next ScratchDir() call clears).
 const fs::path& Imported() {
   static const fs::path out = [] {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("futureloc_imported_test_{}", ::getpid());
+    const fs::path dir = testing::ProgramScratchDir("imported");
     fs::remove_all(dir);
     const testing::CommandResult run = Import(WriteDataset(dir / "layout"), dir / "imported");
     EXPECT_EQ(run.exit_code, 0) << run.err;

@@ -21,12 +21,21 @@ namespace futureloc::fuzz {
 
 // Readers that take a path get the input through a file in a private directory.
 inline std::filesystem::path InputFile(const std::string& extension, const uint8_t* data, size_t size) {
-  static const std::filesystem::path dir = [] {
-    std::filesystem::path d = std::filesystem::temp_directory_path() / ("futureloc-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  std::filesystem::path path = dir / ("input" + extension);
+  // Removed when the fuzzer exits normally (libFuzzer ends its runs with
+  // exit()); kept after a crash, beside the crash's input.
+  struct PrivateDirectory {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("futureloc-fuzz-" + std::to_string(::getpid()));
+    PrivateDirectory() { std::filesystem::create_directories(path); }
+    ~PrivateDirectory() {
+      std::error_code error;
+      std::filesystem::remove_all(path, error);
+    }
+    PrivateDirectory(const PrivateDirectory&) = delete;
+    PrivateDirectory& operator=(const PrivateDirectory&) = delete;
+  };
+  static const PrivateDirectory dir;
+  std::filesystem::path path = dir.path / ("input" + extension);
   AtomicWriteFile(path, std::string(reinterpret_cast<const char*>(data), size), Durability::kRenameOnly);
   return path;
 }

@@ -6,10 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -20,18 +23,96 @@ extern char** environ;
 namespace futureloc::testing {
 namespace fs = std::filesystem;
 
+namespace {
+
+fs::path ScratchRoot() {
+  const char* tmp = std::getenv("TMPDIR");
+  return fs::path(tmp && *tmp ? tmp : "/tmp") / ("futureloc-tests-" + std::to_string(::getuid()));
+}
+
+// The scratch directories made so far, by whom they belong to: the running
+// test, or the program (made outside a test, or shared by its tests).
+struct ScratchRegistry {
+  std::mutex mutex;
+  std::vector<fs::path> of_test;
+  std::vector<fs::path> of_program;
+};
+
+ScratchRegistry& Registry() {
+  static ScratchRegistry registry;
+  return registry;
+}
+
+void Register(const fs::path& dir, bool of_program) {
+  ScratchRegistry& registry = Registry();
+  const std::lock_guard<std::mutex> lock(registry.mutex);
+  std::vector<fs::path>& list = of_program ? registry.of_program : registry.of_test;
+  if (std::find(list.begin(), list.end(), dir) == list.end()) list.push_back(dir);
+}
+
+fs::path FreshDirectory(const fs::path& dir) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+bool KeepAllScratch() {
+  const char* keep = std::getenv("FUTURELOC_KEEP_TEST_SCRATCH");
+  return keep && *keep && std::string(keep) != "0";
+}
+
+// Removes `dirs` when `passed`, else says where they are (on stderr, under
+// the failure's report).
+void Release(std::vector<fs::path> dirs, bool passed) {
+  for (const fs::path& dir : dirs) {
+    if (!passed || KeepAllScratch()) {
+      if (!passed) std::cerr << "scratch kept: " << dir.string() << "\n";
+      continue;
+    }
+    std::error_code error;
+    fs::remove_all(dir, error);
+  }
+}
+
+class ScratchCleanup : public ::testing::EmptyTestEventListener {
+ public:
+  void OnTestEnd(const ::testing::TestInfo& info) override {
+    std::vector<fs::path> dirs;
+    {
+      const std::lock_guard<std::mutex> lock(Registry().mutex);
+      dirs.swap(Registry().of_test);
+    }
+    Release(std::move(dirs), !info.result()->Failed());
+  }
+  void OnTestProgramEnd(const ::testing::UnitTest& unit) override {
+    std::vector<fs::path> dirs;
+    {
+      const std::lock_guard<std::mutex> lock(Registry().mutex);
+      dirs.swap(Registry().of_program);
+    }
+    Release(std::move(dirs), unit.Passed());
+  }
+};
+
+}  // namespace
+
 fs::path ScratchDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
   for (char& c : name)
     if (c == '/') c = '_';
-  const char* tmp = std::getenv("TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / ("futureloc-tests-" + std::to_string(::getuid())) /
-                 (name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  const fs::path dir = ScratchRoot() / (name + "-" + std::to_string(::getpid()));
+  Register(dir, info == nullptr);
+  return FreshDirectory(dir);
 }
+
+fs::path ProgramScratchDir(const std::string& name) {
+  const fs::path dir = ScratchRoot() / (name + "-" + std::to_string(::getpid()));
+  Register(dir, true);
+  return FreshDirectory(dir);
+}
+
+void InstallScratchCleanup() { ::testing::UnitTest::GetInstance()->listeners().Append(new ScratchCleanup); }
 
 void WriteTextFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

@@ -9,8 +9,23 @@
 
 namespace futureloc::testing {
 
-// A fresh, empty directory for the running test (removed and recreated on each call).
+// A fresh, empty directory for the running test (removed and recreated on
+// each call), under $TMPDIR/futureloc-tests-<uid>/. It is removed when the
+// test passes and kept (its path printed) when it fails; called outside a
+// test, it lives until the program ends. FUTURELOC_KEEP_TEST_SCRATCH=1
+// keeps every one.
 std::filesystem::path ScratchDir();
+
+// A fresh, empty directory named `name` for data that several tests of the
+// program share (a corpus generated once, say): removed when the program
+// ends with every test passed, kept otherwise.
+std::filesystem::path ProgramScratchDir(const std::string& name);
+
+// Makes ScratchDir() and ProgramScratchDir() clean up after themselves (the
+// test programs' main installs it): a full test run leaves no data behind,
+// which on a CI machine of a few gigabytes of disk is the difference between
+// passing and "No space left on device".
+void InstallScratchCleanup();
 
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);
 std::string ReadTextFile(const std::filesystem::path& path);
