@@ -194,17 +194,19 @@ void BM_PlausibleFutures(benchmark::State& state) {
 
 // The test house (tests/test_utility/two_storey_house.h) with
 // `upper_storeys` storeys above its ground floor, its flights on alternate
-// walls or stacked in a stair core, imported as an indoor scene (its floors
-// and stairs), with its world and layered map.
-Fixture& House(int64_t upper_storeys, bool stair_core) {
-  static std::map<std::pair<int64_t, bool>, std::unique_ptr<Fixture>> cache;
-  auto& slot = cache[{upper_storeys, stair_core}];
+// walls (`core` 0), stacked in a stair core (1) or a switchback ramp core
+// (2), imported as an indoor scene (its floors and stairs), with its world
+// and layered map.
+Fixture& House(int64_t upper_storeys, int64_t core) {
+  static std::map<std::pair<int64_t, int64_t>, std::unique_ptr<Fixture>> cache;
+  auto& slot = cache[{upper_storeys, core}];
   if (!slot) {
     const auto path =
         std::filesystem::temp_directory_path() / ("futureloc-bench-house-" + std::to_string(::getpid()) + ".gltf");
     futureloc::testing::HouseOptions house;
     house.upper_storeys = static_cast<int>(upper_storeys);
-    house.stair_core = stair_core;
+    house.stair_core = core != 0;
+    house.ramps = core == 2;
     futureloc::testing::WriteTwoStoreyHouse(path, house);
     scenes::LoadOptions options;
     options.environment = scenes::Environment::kIndoor;
@@ -218,9 +220,10 @@ Fixture& House(int64_t upper_storeys, bool stair_core) {
 }
 
 // Arguments: the storeys above the ground floor, and 1 for a stair core.
-Fixture& House(const benchmark::State& state) { return House(state.range(0), state.range(1) != 0); }
+Fixture& House(const benchmark::State& state) { return House(state.range(0), state.range(1)); }
 std::string StoreysLabel(const benchmark::State& state) {
-  return std::to_string(state.range(0) + 1) + " storeys" + (state.range(1) != 0 ? ", stair core" : "");
+  static const char* const kCore[] = {"", ", stair core", ", ramp core"};
+  return std::to_string(state.range(0) + 1) + " storeys" + kCore[state.range(1)];
 }
 
 void BM_StoreysMap(benchmark::State& state) {
@@ -287,7 +290,7 @@ void BM_StoreysPlausibleFutures(benchmark::State& state) {
 }
 
 void StoreysArgs(benchmark::internal::Benchmark* b) {
-  b->Args({1, 0})->Args({3, 0})->Args({2, 1})->Args({5, 1})->Unit(benchmark::kMillisecond);
+  b->Args({1, 0})->Args({3, 0})->Args({2, 1})->Args({5, 1})->Args({2, 2})->Unit(benchmark::kMillisecond);
 }
 
 void PlannerArgs(benchmark::internal::Benchmark* b) {

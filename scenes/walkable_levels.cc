@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -367,6 +368,35 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
     if (best < 0) result.triangle_reach[votes[i].mesh][votes[i].triangle] = reached;
     i = end;
   }
+  // A surface of no level that reaches more than two levels is one of
+  // several flights that meet beside a floor without crossing it: the top of
+  // one ramp of a switchback core lies beside the foot of the next, so the
+  // bits spread from flight to flight up the whole core. It joins the two
+  // storeys around it: the highest level at or below its lowest point and the
+  // lowest at or above its highest (each within the step height).
+  for (size_t m = 0; m < meshes.size(); ++m)
+    for (size_t t = 0; t < meshes[m]->triangle_count(); ++t) {
+      uint64_t& reached = result.triangle_reach[m][t];
+      if (std::popcount(reached) <= 2) continue;
+      float low = std::numeric_limits<float>::infinity(), high = -low;
+      for (int k = 0; k < 3; ++k) {
+        const float y = meshes[m]->positions[meshes[m]->indices[3 * t + k]].y();
+        low = std::min(low, y);
+        high = std::max(high, y);
+      }
+      int below = -1, above = -1;
+      for (uint64_t bits = reached; bits != 0; bits &= bits - 1) {
+        const int k = std::countr_zero(bits);
+        const double height = result.levels[static_cast<size_t>(k)].height_m;
+        if (height <= low + options.step_height_m &&
+            (below < 0 || height > result.levels[static_cast<size_t>(below)].height_m))
+          below = k;
+        if (height >= high - options.step_height_m &&
+            (above < 0 || height < result.levels[static_cast<size_t>(above)].height_m))
+          above = k;
+      }
+      if (below >= 0 && above >= 0) reached = (uint64_t{1} << below) | (uint64_t{1} << above);
+    }
   return result;
 }
 

@@ -63,8 +63,10 @@ struct WalkableLevels {
   // Per mesh and triangle of no level: the levels it connects to, bit k for
   // level k (the first 64 levels): those reached from it through samples of
   // no level within the step height of each other (a stair's treads reach
-  // the two storeys they join; a lone table top reaches none). 0 for the
-  // triangles of a level.
+  // the two storeys they join; a lone table top reaches none). Where
+  // flights meet beside a floor (a switchback ramp), a flight's bits are
+  // those of the two storeys around its heights, not of every floor the
+  // flights reach. 0 for the triangles of a level.
   std::vector<std::vector<uint64_t>> triangle_reach;
   // The cell the height field used: options.cell_m, or larger for a scene
   // too large to sample at it (then stairs with treads shallower than a cell

@@ -235,6 +235,46 @@ TEST(WalkableLevels, ARampJoinsTwoLevelsWithoutMergingThem) {
   EXPECT_TRUE(levels.Joined(0, 1)) << "the ramp rises 1.8 cm per cell, well within a step";
 }
 
+// A switchback ramp core of four storeys (HouseOptions::ramps): the top of
+// each ramp lies beside the foot of the next, so every ramp is reached from
+// every floor through the others. Each ramp triangle joins the two storeys
+// around its heights, as a stair's treads do, and no others.
+TEST(WalkableLevels, EachRampOfASwitchbackCoreJoinsTheStoreysAroundIt) {
+  testing::HouseOptions core;
+  core.stair_core = true;
+  core.ramps = true;
+  core.upper_storeys = 3;
+  const Scene scene = LoadHouse(core, Environment::kIndoor);
+  const WalkableLevels levels = FindWalkableLevels(scene);
+  std::vector<const Mesh*> meshes;
+  for (const Mesh& mesh : scene.meshes) meshes.push_back(&mesh);
+  const std::vector<double> floors = {0.15, 3.0, 6.0, 9.0};
+  size_t ramp_triangles = 0;
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    if (meshes[m]->name.find("Ramp_Level") == std::string::npos) continue;
+    for (size_t t = 0; t < meshes[m]->triangle_count(); ++t) {
+      const uint64_t reach = levels.triangle_reach[m][t];
+      if (levels.triangle_level[m][t] >= 0 || reach == 0) continue;  // the half-landing's slab, its sides
+      ++ramp_triangles;
+      float low = 1e9f, high = -1e9f;
+      for (int k = 0; k < 3; ++k) {
+        low = std::min(low, meshes[m]->positions[meshes[m]->indices[3 * t + k]].y());
+        high = std::max(high, meshes[m]->positions[meshes[m]->indices[3 * t + k]].y());
+      }
+      // The storey it belongs to: the floor at or below its middle.
+      const double middle = 0.5 * (low + high);
+      size_t storey = 0;
+      while (storey + 1 < floors.size() && floors[storey + 1] <= middle) ++storey;
+      const uint64_t expected =
+          (uint64_t{1} << LevelIndex(levels, floors[storey])) | (uint64_t{1} << LevelIndex(levels, floors[storey + 1]));
+      EXPECT_EQ(reach, expected) << meshes[m]->name << " triangle " << t << " at " << low << " to " << high << " m";
+    }
+  }
+  EXPECT_GE(ramp_triangles, 12u) << "three storeys of two ramps (two triangles each) at least";
+  for (size_t k = 0; k + 1 < floors.size(); ++k)
+    EXPECT_TRUE(levels.Joined(LevelIndex(levels, floors[k]), LevelIndex(levels, floors[k + 1])));
+}
+
 TEST(WalkableLevels, ALongSliverAndAHugeTerrainStayCheap) {
   // A floor and a sliver 28 km long and half a metre wide, diagonal: its
   // bounding box is 4e10 cells of 0.1 m, its rows 2e5, its area 5,000 m^2.

@@ -364,35 +364,49 @@ TEST(Storeys, PlausibleFuturesTakeTheStairs) {
 // the storeys (a cut of each flight between its two storeys' layers did, and
 // joined none beyond four).
 bool InCore(double x, double z) { return x > -3.45 && x < -0.19 && z > -3.85 && z < -1.55; }
+// The switchback ramp's core (HouseOptions::ramps), from its foot to its half-landing.
+bool InRampCore(double x, double z) { return x > -3.65 && x < 4.45 && z > -3.85 && z < -1.55; }
+
+// A core of `upper` + 1 storeys: 2 upper + 1 layers joined by 2 upper
+// portals in the core, one region; the feet on the first half-landing
+// (`half_landing`, x and z) are on the first flight's layer; a plan from the
+// ground floor to the top climbs onto each flight and off it, never a riser
+// at once.
+void ExpectTheCoreJoinsEveryStorey(testing::HouseOptions core, int upper, const Eigen::Vector2d& half_landing,
+                                   bool (*in_core)(double, double)) {
+  core.upper_storeys = upper;
+  const SimSetup s = House(core);
+  const std::string storeys = std::to_string(upper + 1) + " storeys";
+  ASSERT_EQ(s.map->layer_count(), 2 * upper + 1) << storeys << " and " << upper << " flights";
+  EXPECT_EQ(s.map->portals().size(), static_cast<size_t>(2 * upper)) << storeys;
+  EXPECT_EQ(s.map->region_count(), 1) << storeys;
+  for (const LayerPortal& portal : s.map->portals()) {
+    EXPECT_TRUE(in_core(portal.point.x(), portal.point.y())) << portal.point.transpose();
+  }
+  // On a flight, between its ends, the feet are on the flight's own layer;
+  // at a floor, on the storey's.
+  EXPECT_EQ(s.map->LayerAt({half_landing.x(), 1.575, half_landing.y()}), upper + 1)
+      << storeys << ": the first half-landing";
+  EXPECT_EQ(s.map->LayerAt({-4.2, 3.0, -2.0}), 1) << storeys << ": the first floor's landing";
+  const Planner planner(*s.map, *s.world);
+  PlanOptions options;
+  options.seed = 2;
+  const PlanResult plan = planner.Plan(MapPoint{{2.0, 1.0}, 0}, MapPoint{{2.0, 1.0}, upper}, options);
+  ASSERT_TRUE(plan.solved()) << storeys << ": " << plan.message;
+  int changes = 0;
+  for (size_t i = 1; i < plan.layers.size(); ++i) changes += plan.layers[i] != plan.layers[i - 1];
+  EXPECT_EQ(changes, 2 * upper) << storeys << ": onto each flight and off it";
+  const std::vector<double> heights = GroundAlong(*s.map, plan);
+  EXPECT_NEAR(heights.front(), 0.15, 1e-3);
+  EXPECT_NEAR(heights.back(), 3.0 * upper, 1e-3);
+}
 
 TEST(Storeys, AStairCoreOfStackedFlightsJoinsEveryStorey) {
+  testing::HouseOptions stairs;
+  stairs.stair_core = true;
   for (const int upper : {2, 3, 5}) {
-    testing::HouseOptions core;
-    core.stair_core = true;
-    core.upper_storeys = upper;
-    const SimSetup s = House(core);
-    const std::string storeys = std::to_string(upper + 1) + " storeys";
-    ASSERT_EQ(s.map->layer_count(), 2 * upper + 1) << storeys << " and " << upper << " flights";
-    EXPECT_EQ(s.map->portals().size(), static_cast<size_t>(2 * upper)) << storeys;
-    EXPECT_EQ(s.map->region_count(), 1) << storeys;
-    for (const LayerPortal& portal : s.map->portals()) {
-      EXPECT_TRUE(InCore(portal.point.x(), portal.point.y())) << portal.point.transpose();
-    }
-    // On a flight, between its ends, the feet are on the flight's own layer;
-    // at a floor, on the storey's.
-    EXPECT_EQ(s.map->LayerAt({-0.8, 1.575, -2.7}), upper + 1) << storeys << ": the first half-landing";
-    EXPECT_EQ(s.map->LayerAt({-4.2, 3.0, -2.0}), 1) << storeys << ": the first floor's landing";
-    const Planner planner(*s.map, *s.world);
-    PlanOptions options;
-    options.seed = 2;
-    const PlanResult plan = planner.Plan(MapPoint{{2.0, 1.0}, 0}, MapPoint{{2.0, 1.0}, upper}, options);
-    ASSERT_TRUE(plan.solved()) << storeys << ": " << plan.message;
-    int changes = 0;
-    for (size_t i = 1; i < plan.layers.size(); ++i) changes += plan.layers[i] != plan.layers[i - 1];
-    EXPECT_EQ(changes, 2 * upper) << storeys << ": onto each flight and off it";
-    const std::vector<double> heights = GroundAlong(*s.map, plan);
-    EXPECT_NEAR(heights.front(), 0.15, 1e-3);
-    EXPECT_NEAR(heights.back(), 3.0 * upper, 1e-3);
+    SCOPED_TRACE(std::to_string(upper + 1) + " storeys of dog-leg stairs");
+    ExpectTheCoreJoinsEveryStorey(stairs, upper, {-0.8, -2.7}, InCore);
   }
   testing::HouseOptions core;
   core.stair_core = true;
@@ -427,6 +441,33 @@ TEST(Storeys, AStairCoreOfStackedFlightsJoinsEveryStorey) {
     for (size_t k = 0; k < e.crowd.size(); ++k)
       EXPECT_LT(longest_still_s(e.crowd[k].feet, e.rate_hz), 60.0) << "seed " << seed << ": crowd member " << k;
   }
+}
+
+// A switchback ramp core: each half of a storey's rise is one sloped plane
+// (two triangles), stacked storey over storey as the dog-leg flights are. A
+// ramp's plane is compared where the two overlap, not by its triangles' end
+// heights, so stacked ramps become layers of their own as flights of treads
+// do; the storeys keep their ends, clipped across the slope.
+TEST(Storeys, ASwitchbackRampCoreJoinsEveryStoreyToo) {
+  testing::HouseOptions ramps;
+  ramps.stair_core = true;
+  ramps.ramps = true;
+  for (const int upper : {2, 4}) {
+    SCOPED_TRACE(std::to_string(upper + 1) + " storeys of switchback ramps");
+    ExpectTheCoreJoinsEveryStorey(ramps, upper, {3.8, -2.7}, InRampCore);
+  }
+  ramps.upper_storeys = 2;
+  const SimSetup s = House(ramps);
+  const Episode e = WalkOf300s(s, 1);
+  std::set<long> floors;
+  for (size_t i = 0; i < e.feet.size(); ++i) {
+    const Eigen::Vector3d& p = e.feet[i];
+    const bool on_floor = std::abs(p.y() - 0.15) < 1e-3 || std::abs(std::remainder(p.y(), 3.0)) < 1e-3;
+    if (on_floor) floors.insert(std::lround(p.y() / 3.0));
+    ASSERT_TRUE(on_floor || InRampCore(p.x(), p.z())) << "frame " << i << ": in the air at " << p.transpose();
+    if (i > 0) ASSERT_LE(std::abs(p.y() - e.feet[i - 1].y()), 0.2) << "frame " << i;
+  }
+  EXPECT_EQ(floors.size(), 3u) << "floors reached in 300 s";
 }
 
 }  // namespace

@@ -40,6 +40,17 @@ struct NamedMesh {
     Quad({x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}, {x0, y0, z0});  // faces -x
     Quad({x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1});  // faces +x
   }
+  // A slab `thickness` deep whose top rises from y_at_x0 at x0 to y_at_x1 at
+  // x1 (a ramp): top up, bottom down, sides.
+  void Ramp(float x0, float x1, float z0, float z1, float y_at_x0, float y_at_x1, float thickness) {
+    const float a = y_at_x0, b = y_at_x1, t = thickness;
+    Quad({x0, a, z0}, {x0, a, z1}, {x1, b, z1}, {x1, b, z0});                  // top
+    Quad({x0, a - t, z0}, {x1, b - t, z0}, {x1, b - t, z1}, {x0, a - t, z1});  // bottom
+    Quad({x0, a - t, z0}, {x0, a, z0}, {x1, b, z0}, {x1, b - t, z0});          // faces -z
+    Quad({x1, b - t, z1}, {x1, b, z1}, {x0, a, z1}, {x0, a - t, z1});          // faces +z
+    Quad({x0, a - t, z1}, {x0, a, z1}, {x0, a, z0}, {x0, a - t, z0});          // faces -x
+    Quad({x1, b - t, z0}, {x1, b, z0}, {x1, b, z1}, {x1, b - t, z1});          // faces +x
+  }
   // A closed slab: top up, bottom down, sides.
   void Slab(float x0, float x1, float z0, float z1, float bottom, float top) {
     Horizontal(x0, x1, z0, z1, top, true);
@@ -99,6 +110,22 @@ void DogLegStairs(float floor_top, float slab_top, const std::string& level, std
   meshes->push_back(spine);
 }
 
+// HouseOptions::ramps: the switchback ramp of one storey, from `floor_top`
+// to `slab_top`, and the spine wall between its two halves.
+void SwitchbackRamp(float floor_top, float slab_top, const std::string& level, std::vector<NamedMesh>* meshes) {
+  constexpr float kFoot = -3.6f, kLandingX0 = 3.2f, kLandingX1 = 4.4f, kThickness = 0.15f;
+  constexpr float kSouthZ0 = -3.8f, kSpineZ = -2.7f, kNorthZ1 = -1.6f;
+  const float half = 0.5f * (floor_top + slab_top);
+  NamedMesh ramp{"Ramp_Level" + level};
+  ramp.Ramp(kFoot, kLandingX0, kSouthZ0, kSpineZ, floor_top, half, kThickness);
+  ramp.Slab(kLandingX0, kLandingX1, kSouthZ0, kNorthZ1, half - kThickness, half);
+  ramp.Ramp(kFoot, kLandingX0, kSpineZ, kNorthZ1, slab_top, half, kThickness);
+  meshes->push_back(ramp);
+  NamedMesh spine{"Wall_RampCore_Level" + level};
+  spine.Sides(kFoot, kLandingX0, floor_top, slab_top - 0.15f, kSpineZ - 0.02f, kSpineZ + 0.02f);
+  meshes->push_back(spine);
+}
+
 std::vector<NamedMesh> HouseMeshes(const HouseOptions& options) {
   constexpr float kStorey = 3.0f, kSlab = 0.15f, kMaxRise = 0.19f, kGoing = 0.28f;
   constexpr float kStairX0 = -3.5f;  // a landing of 1.3 m at the foot of each flight
@@ -152,7 +179,14 @@ std::vector<NamedMesh> HouseMeshes(const HouseOptions& options) {
     const bool roof = storey == options.upper_storeys;
     NamedMesh slab{roof ? "Roof" : "Slab_Level" + std::to_string(storey + 1)};
     if (options.stair_core && options.stairs) {
-      if (!roof) {
+      if (!roof && options.ramps) {
+        SwitchbackRamp(floor_top, slab_top, level, &meshes);
+        // Around the core's well, x in [-3.6, 4.8] (to the east wall), z in [-3.9, -1.5].
+        slab.Slab(-5, 5, -1.5f, 4, slab_top - kSlab, slab_top);
+        slab.Slab(-5, 5, -4, -3.9f, slab_top - kSlab, slab_top);
+        slab.Slab(-5, -3.6f, -3.9f, -1.5f, slab_top - kSlab, slab_top);
+        slab.Slab(4.8f, 5, -3.9f, -1.5f, slab_top - kSlab, slab_top);
+      } else if (!roof) {
         DogLegStairs(floor_top, slab_top, level, &meshes);
         // Around the core's well, x in [-3.4, -0.14], z in [-3.9, -1.5].
         slab.Slab(-5, 5, -1.5f, 4, slab_top - kSlab, slab_top);

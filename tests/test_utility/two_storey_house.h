@@ -35,6 +35,14 @@ struct HouseOptions {
   // the flights. Treads are one riser deep (open below), so the floor under
   // the flights is the floor.
   bool stair_core = false;
+  // With stair_core, a switchback ramp instead of the dog-leg stairs, as a
+  // car park or a hospital has it: each half of a storey's rise is one
+  // sloped slab 0.15 m thick (a plane of two triangles on top) of about 12
+  // degrees. From the storey's landing (x in [-4.8, -3.6]) one climbs +x
+  // across z in [-3.8, -2.7] to a half-landing (x in [3.2, 4.4], too small to
+  // be a level), the other -x across z in [-2.7, -1.6] to the next floor; a
+  // spine wall at z = -2.7 between them.
+  bool ramps = false;
   // Every part in one mesh named "Building" (walls, slabs, stairs, roof,
   // doors and terrain), as an export merged by material or a scan gives it.
   bool one_mesh = false;
