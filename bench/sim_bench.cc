@@ -219,7 +219,7 @@ Fixture& House(int64_t upper_storeys, int64_t core) {
   return *slot;
 }
 
-// Arguments: the storeys above the ground floor, and 1 for a stair core.
+// Arguments: the storeys above the ground floor, and the core (0 none, 1 stairs, 2 ramps).
 Fixture& House(const benchmark::State& state) { return House(state.range(0), state.range(1)); }
 std::string StoreysLabel(const benchmark::State& state) {
   static const char* const kCore[] = {"", ", stair core", ", ramp core"};

@@ -113,6 +113,31 @@ std::pair<size_t, size_t> CellRange(const std::vector<Sample>& samples, int64_t 
   return {static_cast<size_t>(lo - samples.begin()), static_cast<size_t>(hi - samples.begin())};
 }
 
+// The reach of a surface of no level that reaches more than two levels:
+// one of several flights that meet beside a floor without crossing it (the
+// top of one ramp of a switchback core lies beside the foot of the next, so
+// the bits spread from flight to flight up the whole core). It joins the two
+// storeys around it: the highest level at or below its lowest point and the
+// lowest at or above its highest (each within the step height).
+uint64_t StoreysAround(const Mesh& mesh, size_t triangle, uint64_t reached, const std::vector<WalkableLevel>& levels,
+                       double step_height_m) {
+  float low = std::numeric_limits<float>::infinity(), high = -low;
+  for (int k = 0; k < 3; ++k) {
+    const float y = mesh.positions[mesh.indices[3 * triangle + k]].y();
+    low = std::min(low, y);
+    high = std::max(high, y);
+  }
+  int below = -1, above = -1;
+  for (uint64_t bits = reached; bits != 0; bits &= bits - 1) {
+    const int k = std::countr_zero(bits);
+    const double height = levels[static_cast<size_t>(k)].height_m;
+    if (height <= low + step_height_m && (below < 0 || height > levels[static_cast<size_t>(below)].height_m)) below = k;
+    if (height >= high - step_height_m && (above < 0 || height < levels[static_cast<size_t>(above)].height_m))
+      above = k;
+  }
+  return below >= 0 && above >= 0 ? (uint64_t{1} << below) | (uint64_t{1} << above) : reached;
+}
+
 }  // namespace
 
 void WalkableLevelOptions::Check() const {
@@ -365,38 +390,13 @@ WalkableLevels FindWalkableLevels(const std::vector<const Mesh*>& meshes, const 
     }
     result.triangle_level[votes[i].mesh][votes[i].triangle] = best;
     result.triangle_covered[votes[i].mesh][votes[i].triangle] = 2 * covered_count >= end - i ? 1 : 0;
-    if (best < 0) result.triangle_reach[votes[i].mesh][votes[i].triangle] = reached;
+    if (best < 0)
+      result.triangle_reach[votes[i].mesh][votes[i].triangle] =
+          std::popcount(reached) <= 2
+              ? reached
+              : StoreysAround(*meshes[votes[i].mesh], votes[i].triangle, reached, result.levels, options.step_height_m);
     i = end;
   }
-  // A surface of no level that reaches more than two levels is one of
-  // several flights that meet beside a floor without crossing it: the top of
-  // one ramp of a switchback core lies beside the foot of the next, so the
-  // bits spread from flight to flight up the whole core. It joins the two
-  // storeys around it: the highest level at or below its lowest point and the
-  // lowest at or above its highest (each within the step height).
-  for (size_t m = 0; m < meshes.size(); ++m)
-    for (size_t t = 0; t < meshes[m]->triangle_count(); ++t) {
-      uint64_t& reached = result.triangle_reach[m][t];
-      if (std::popcount(reached) <= 2) continue;
-      float low = std::numeric_limits<float>::infinity(), high = -low;
-      for (int k = 0; k < 3; ++k) {
-        const float y = meshes[m]->positions[meshes[m]->indices[3 * t + k]].y();
-        low = std::min(low, y);
-        high = std::max(high, y);
-      }
-      int below = -1, above = -1;
-      for (uint64_t bits = reached; bits != 0; bits &= bits - 1) {
-        const int k = std::countr_zero(bits);
-        const double height = result.levels[static_cast<size_t>(k)].height_m;
-        if (height <= low + options.step_height_m &&
-            (below < 0 || height > result.levels[static_cast<size_t>(below)].height_m))
-          below = k;
-        if (height >= high - options.step_height_m &&
-            (above < 0 || height < result.levels[static_cast<size_t>(above)].height_m))
-          above = k;
-      }
-      if (below >= 0 && above >= 0) reached = (uint64_t{1} << below) | (uint64_t{1} << above);
-    }
   return result;
 }
 

@@ -43,56 +43,53 @@ ScratchRegistry& Registry() {
   return registry;
 }
 
-void Register(const fs::path& dir, bool of_program) {
-  ScratchRegistry& registry = Registry();
-  const std::lock_guard<std::mutex> lock(registry.mutex);
-  std::vector<fs::path>& list = of_program ? registry.of_program : registry.of_test;
-  if (std::find(list.begin(), list.end(), dir) == list.end()) list.push_back(dir);
-}
-
-fs::path FreshDirectory(const fs::path& dir) {
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 bool KeepAllScratch() {
   const char* keep = std::getenv("FUTURELOC_KEEP_TEST_SCRATCH");
   return keep && *keep && std::string(keep) != "0";
 }
 
-// Removes `dirs` when `passed`, else says where they are (on stderr, under
-// the failure's report).
-void Release(std::vector<fs::path> dirs, bool passed) {
+// Takes the registry's `list`, and removes its directories when `passed`,
+// else says where they are (on stderr, under the failure's report).
+void Release(std::vector<fs::path> ScratchRegistry::*list, bool passed) {
+  std::vector<fs::path> dirs;
+  {
+    const std::lock_guard<std::mutex> lock(Registry().mutex);
+    dirs.swap(Registry().*list);
+  }
   for (const fs::path& dir : dirs) {
-    if (!passed || KeepAllScratch()) {
-      if (!passed) std::cerr << "scratch kept: " << dir.string() << "\n";
-      continue;
+    if (!passed) {
+      std::cerr << "scratch kept: " << dir.string() << "\n";
+    } else if (!KeepAllScratch()) {
+      std::error_code error;
+      fs::remove_all(dir, error);
     }
-    std::error_code error;
-    fs::remove_all(dir, error);
   }
 }
 
 class ScratchCleanup : public ::testing::EmptyTestEventListener {
  public:
   void OnTestEnd(const ::testing::TestInfo& info) override {
-    std::vector<fs::path> dirs;
-    {
-      const std::lock_guard<std::mutex> lock(Registry().mutex);
-      dirs.swap(Registry().of_test);
-    }
-    Release(std::move(dirs), !info.result()->Failed());
+    Release(&ScratchRegistry::of_test, !info.result()->Failed());
   }
   void OnTestProgramEnd(const ::testing::UnitTest& unit) override {
-    std::vector<fs::path> dirs;
-    {
-      const std::lock_guard<std::mutex> lock(Registry().mutex);
-      dirs.swap(Registry().of_program);
-    }
-    Release(std::move(dirs), unit.Passed());
+    Release(&ScratchRegistry::of_program, unit.Passed());
   }
 };
+
+// A fresh, empty directory `name`-<pid> under the scratch root, registered
+// as the running test's or the program's.
+fs::path FreshScratch(const std::string& name, bool of_program) {
+  const fs::path dir = ScratchRoot() / (name + "-" + std::to_string(::getpid()));
+  {
+    ScratchRegistry& registry = Registry();
+    const std::lock_guard<std::mutex> lock(registry.mutex);
+    std::vector<fs::path>& list = of_program ? registry.of_program : registry.of_test;
+    if (std::find(list.begin(), list.end(), dir) == list.end()) list.push_back(dir);
+  }
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
 
 }  // namespace
 
@@ -101,16 +98,10 @@ fs::path ScratchDir() {
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
   for (char& c : name)
     if (c == '/') c = '_';
-  const fs::path dir = ScratchRoot() / (name + "-" + std::to_string(::getpid()));
-  Register(dir, info == nullptr);
-  return FreshDirectory(dir);
+  return FreshScratch(name, info == nullptr);
 }
 
-fs::path ProgramScratchDir(const std::string& name) {
-  const fs::path dir = ScratchRoot() / (name + "-" + std::to_string(::getpid()));
-  Register(dir, true);
-  return FreshDirectory(dir);
-}
+fs::path ProgramScratchDir(const std::string& name) { return FreshScratch(name, true); }
 
 void InstallScratchCleanup() { ::testing::UnitTest::GetInstance()->listeners().Append(new ScratchCleanup); }
 

@@ -40,22 +40,19 @@ struct NamedMesh {
     Quad({x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}, {x0, y0, z0});  // faces -x
     Quad({x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1});  // faces +x
   }
-  // A slab `thickness` deep whose top rises from y_at_x0 at x0 to y_at_x1 at
-  // x1 (a ramp): top up, bottom down, sides.
-  void Ramp(float x0, float x1, float z0, float z1, float y_at_x0, float y_at_x1, float thickness) {
-    const float a = y_at_x0, b = y_at_x1, t = thickness;
-    Quad({x0, a, z0}, {x0, a, z1}, {x1, b, z1}, {x1, b, z0});                  // top
-    Quad({x0, a - t, z0}, {x1, b - t, z0}, {x1, b - t, z1}, {x0, a - t, z1});  // bottom
-    Quad({x0, a - t, z0}, {x0, a, z0}, {x1, b, z0}, {x1, b - t, z0});          // faces -z
-    Quad({x1, b - t, z1}, {x1, b, z1}, {x0, a, z1}, {x0, a - t, z1});          // faces +z
-    Quad({x0, a - t, z1}, {x0, a, z1}, {x0, a, z0}, {x0, a - t, z0});          // faces -x
-    Quad({x1, b - t, z0}, {x1, b, z0}, {x1, b, z1}, {x1, b - t, z1});          // faces +x
+  // A closed slab whose bottom and top run straight from (bottom0, top0) at
+  // x0 to (bottom1, top1) at x1 (sloped: a ramp): top up, bottom down, sides.
+  void SlopedSlab(float x0, float x1, float z0, float z1, float bottom0, float top0, float bottom1, float top1) {
+    Quad({x0, top0, z0}, {x0, top0, z1}, {x1, top1, z1}, {x1, top1, z0});              // top
+    Quad({x0, bottom0, z0}, {x1, bottom1, z0}, {x1, bottom1, z1}, {x0, bottom0, z1});  // bottom
+    Quad({x0, bottom0, z0}, {x0, top0, z0}, {x1, top1, z0}, {x1, bottom1, z0});        // faces -z
+    Quad({x1, bottom1, z1}, {x1, top1, z1}, {x0, top0, z1}, {x0, bottom0, z1});        // faces +z
+    Quad({x0, bottom0, z1}, {x0, top0, z1}, {x0, top0, z0}, {x0, bottom0, z0});        // faces -x
+    Quad({x1, bottom1, z0}, {x1, top1, z0}, {x1, top1, z1}, {x1, bottom1, z1});        // faces +x
   }
   // A closed slab: top up, bottom down, sides.
   void Slab(float x0, float x1, float z0, float z1, float bottom, float top) {
-    Horizontal(x0, x1, z0, z1, top, true);
-    Horizontal(x0, x1, z0, z1, bottom, false);
-    Sides(x0, x1, bottom, top, z0, z1);
+    SlopedSlab(x0, x1, z0, z1, bottom, top, bottom, top);
   }
 };
 
@@ -117,9 +114,9 @@ void SwitchbackRamp(float floor_top, float slab_top, const std::string& level, s
   constexpr float kSouthZ0 = -3.8f, kSpineZ = -2.7f, kNorthZ1 = -1.6f;
   const float half = 0.5f * (floor_top + slab_top);
   NamedMesh ramp{"Ramp_Level" + level};
-  ramp.Ramp(kFoot, kLandingX0, kSouthZ0, kSpineZ, floor_top, half, kThickness);
+  ramp.SlopedSlab(kFoot, kLandingX0, kSouthZ0, kSpineZ, floor_top - kThickness, floor_top, half - kThickness, half);
   ramp.Slab(kLandingX0, kLandingX1, kSouthZ0, kNorthZ1, half - kThickness, half);
-  ramp.Ramp(kFoot, kLandingX0, kSpineZ, kNorthZ1, slab_top, half, kThickness);
+  ramp.SlopedSlab(kFoot, kLandingX0, kSpineZ, kNorthZ1, slab_top - kThickness, slab_top, half - kThickness, half);
   meshes->push_back(ramp);
   NamedMesh spine{"Wall_RampCore_Level" + level};
   spine.Sides(kFoot, kLandingX0, floor_top, slab_top - 0.15f, kSpineZ - 0.02f, kSpineZ + 0.02f);
